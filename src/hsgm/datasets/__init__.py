@@ -1,0 +1,1 @@
+"""hsgm.datasets."""

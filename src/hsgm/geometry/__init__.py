@@ -1,0 +1,1 @@
+"""Frames, rigid transforms, camera models and back-projection (numpy only)."""

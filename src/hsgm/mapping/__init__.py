@@ -1,0 +1,1 @@
+"""The Hierarchical Semantic-Geometric Map: geometric, semantic and decision levels, and the BEV."""
