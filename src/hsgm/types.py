@@ -143,3 +143,14 @@ class Episode:
     @property
     def start_pose(self) -> Pose:
         return Pose(self.start_position, self.start_yaw)
+
+
+@dataclass(frozen=True)
+class InstanceMask:
+    """One 2D instance found in one view by a segmenter."""
+
+    category: str  # an mpcat40 name (hsgm.scenes.categories.MPCAT40)
+    mask: npt.NDArray[np.bool_]  # H x W
+    score: float = 1.0
+    view: str = "front"  # camera name of the view it was found in
+    source_id: int | None = None  # simulator instance id (ground truth only)

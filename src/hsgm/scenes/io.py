@@ -82,7 +82,7 @@ def _read_mesh_parts(path: Path) -> list[tuple[str, Any]]:
     import trimesh
 
     try:
-        loaded = trimesh.load(str(path), force="scene", process=False)
+        loaded: Any = trimesh.load(str(path), force="scene", process=False)
     except Exception as exc:  # trimesh raises many types for corrupt files
         raise SceneError(f"{path}: cannot read the mesh ({type(exc).__name__}: {exc}); is the file complete?") from exc
     parts: list[tuple[str, Any]] = []

@@ -73,8 +73,8 @@ def two_room_house() -> Scene:
     """
     b = SceneBuilder("two_room_house")
     b.add_floor(0.0, WALL_H)
-    living = b.add_room("living room", 0, [[0, 0], [3.95, 0], [3.95, 4], [0, 4]])
-    kitchen = b.add_room("kitchen", 0, [[4.05, 0], [8, 0], [8, 4], [4.05, 4]])
+    living = b.add_room("living room", 0, [[0.0, 0.0], [3.95, 0.0], [3.95, 4.0], [0.0, 4.0]])
+    kitchen = b.add_room("kitchen", 0, [[4.05, 0.0], [8.0, 0.0], [8.0, 4.0], [4.05, 4.0]])
     floor = b.new_instance("floor", None, "beige", "wood")
     wall = b.new_instance("wall", None, "white", "plain")
     ceil = b.new_instance("ceiling", None, "white", "plain")
@@ -104,7 +104,7 @@ def l_corridor(width: float = 1.2, leg: float = 6.0) -> Scene:
     """An L-shaped corridor: leg A along +x (y in [0, width]), leg B along +y (x in [leg - width, leg])."""
     b = SceneBuilder("l_corridor")
     b.add_floor(0.0, WALL_H)
-    b.add_room("hallway", 0, [[0, 0], [leg, 0], [leg, leg], [leg - width, leg], [leg - width, width], [0, width]])
+    b.add_room("hallway", 0, [[0.0, 0.0], [leg, 0.0], [leg, leg], [leg - width, leg], [leg - width, width], [0.0, width]])
     floor = b.new_instance("floor", 0, "gray", "tiles")
     wall = b.new_instance("wall", 0, "white", "plain")
     t = WALL_T

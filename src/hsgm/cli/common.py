@@ -1,0 +1,51 @@
+"""Shared CLI helpers: resolving scene arguments, printing JSON."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from hsgm.errors import SceneError
+from hsgm.scenes.io import MESH_SUFFIXES, load_scene
+from hsgm.scenes.model import Scene
+
+
+def resolve_scene(spec: str, up_axis: str | None = None) -> Scene:
+    """A scene file path, `sample:<name>` (built-in sample) or `house:<index>` (built-in house)."""
+    if spec.startswith("sample:"):
+        from hsgm.scenes.samples import sample
+
+        return sample(spec.split(":", 1)[1])
+    if spec.startswith("house:"):
+        from hsgm.scenes.builtin import builtin_house
+
+        try:
+            index = int(spec.split(":", 1)[1])
+        except ValueError as exc:
+            raise SceneError(f"'{spec}': give a built-in house index, e.g. house:0") from exc
+        return builtin_house(index)
+    path = Path(spec)
+    if path.suffix.lower() not in MESH_SUFFIXES:
+        raise SceneError(f"'{spec}': give a scene file ({', '.join(MESH_SUFFIXES)}), sample:<name> or house:<index>")
+    return load_scene(path, up_axis)
+
+
+def to_jsonable(value: Any) -> Any:
+    if isinstance(value, dict):
+        return {str(k): to_jsonable(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [to_jsonable(v) for v in value]
+    if isinstance(value, np.ndarray):
+        return to_jsonable(value.tolist())
+    if isinstance(value, np.floating | float):
+        return round(float(value), 4)
+    if isinstance(value, np.integer):
+        return int(value)
+    return value
+
+
+def print_json(value: Any) -> None:
+    print(json.dumps(to_jsonable(value)))

@@ -1,0 +1,16 @@
+"""Suite-wide hooks: say plainly which marked tests a plain run did not select."""
+
+from __future__ import annotations
+
+import pytest
+
+
+def pytest_terminal_summary(terminalreporter: pytest.TerminalReporter, exitstatus: int, config: pytest.Config) -> None:
+    deselected = terminalreporter.stats.get("deselected", [])
+    yolo = [item for item in deselected if "yolo" in getattr(item, "keywords", {})]
+    if yolo:
+        terminalreporter.write_line(
+            f"hsgm: {len(yolo)} tests marked 'yolo' (torch + ultralytics) were not selected; "
+            "run them with `make test-yolo` (CI does).",
+            yellow=True,
+        )
