@@ -1,6 +1,6 @@
 """Builds hsgm's C++ extensions: the Recast/Detour navmesh binding and the renderer's pixel kernels.
 
-Package metadata lives in pyproject.toml; this file only declares the extension.
+Package metadata lives in pyproject.toml; this file only declares the extensions.
 Recast/Detour comes from the system (Debian/Ubuntu: `apt-get install librecast-dev`);
 set RECAST_INCLUDE_DIR / RECAST_LIB_DIR to use another installation.
 """
