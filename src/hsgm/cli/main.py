@@ -18,10 +18,13 @@ app = typer.Typer(
 
 
 def _register() -> None:
-    from hsgm.cli import bench, scene
+    from hsgm.cli import bench, dataset, scene
+    from hsgm.cli.eval import eval_command
 
     app.add_typer(scene.app, name="scene", help="Inspect, render and generate scenes.")
+    app.add_typer(dataset.app, name="dataset", help="Validate, inspect and generate VLN-CE datasets.")
     app.add_typer(bench.app, name="bench", help="Benchmarks that print one JSON object.")
+    app.command("eval")(eval_command)
 
 
 def main() -> None:

@@ -1,0 +1,164 @@
+"""`hsgm eval`: run a dataset's episodes serially, on threads, or over Ray; resumable.
+
+Every finished episode is appended (flushed, fsynced) to `RUN_DIR/episodes.jsonl`
+as it finishes; `resume=True` skips the episodes already there. Planners that
+wait on a network run `concurrency` episodes at once per worker (threads), so
+throughput grows with concurrency rather than cores. `workers > 1` or a Ray
+address spreads episodes over Ray worker processes / machines.
+"""
+
+from __future__ import annotations
+
+import json
+import time
+from collections.abc import Callable, Iterable, Sequence
+from concurrent.futures import FIRST_COMPLETED, Future, ThreadPoolExecutor, wait
+from dataclasses import asdict, dataclass, is_dataclass
+from pathlib import Path
+from typing import Any
+
+from hsgm.datasets.dataset import Dataset
+from hsgm.datasets.splits import load_named
+from hsgm.errors import ConfigError
+from hsgm.eval.episode import EpisodeSettings, run_episode
+from hsgm.eval.records import EpisodeRecord
+from hsgm.eval.results import ResultsLog
+from hsgm.eval.scenes import SceneCache
+from hsgm.eval.summary import write_summary
+from hsgm.types import Episode
+
+
+@dataclass(frozen=True)
+class RunConfig:
+    """How the episodes are spread: worker processes, episodes in flight per worker, Ray."""
+
+    workers: int = 1  # worker processes (> 1 uses Ray on this machine)
+    concurrency: int = 1  # episodes in flight per worker (threads; for network-bound planners)
+    ray_address: str | None = None  # join this Ray cluster ("auto" or host:port)
+    resume: bool = False  # skip episodes already in RUN_DIR/episodes.jsonl
+    limit: int | None = None  # the first N episodes only
+    progress: bool = True  # a progress bar with ETA and running SR
+
+    def __post_init__(self) -> None:
+        if self.workers < 1 or self.concurrency < 1:
+            raise ConfigError(f"--workers and --concurrency must be >= 1, got {self.workers} and {self.concurrency}")
+        if self.limit is not None and self.limit < 1:
+            raise ConfigError(f"--limit must be >= 1, got {self.limit}")
+
+
+def select_episodes(dataset: Dataset, limit: int | None) -> tuple[Episode, ...]:
+    return dataset.episodes if limit is None else dataset.episodes[:limit]
+
+
+def run_evaluation(dataset_spec: str, settings: EpisodeSettings, run: RunConfig, out: Path) -> dict[str, Any]:
+    """Evaluate and write episodes.jsonl, summary.json and summary.md under `out`; returns the summary."""
+    dataset = load_named(dataset_spec)
+    episodes = select_episodes(dataset, run.limit)
+    log = ResultsLog(out, resume=run.resume)
+    settings = _with_run_dir(settings, out, dataset_spec)
+    _write_run_file(out, dataset_spec, settings, run)
+    todo = [e for e in episodes if not log.is_done(e.episode_id)]
+    with _Progress(len(episodes), len(episodes) - len(todo), run.progress) as progress:
+        def finished(record: EpisodeRecord) -> None:
+            if log.append(record):
+                progress.advance(record)
+
+        if run.workers > 1 or run.ray_address:
+            from hsgm.eval.ray_runner import run_on_ray
+
+            run_on_ray(todo, dataset, settings, run, finished)
+        else:
+            run_local(todo, dataset, settings, run.concurrency, finished)
+    wanted = {e.episode_id for e in episodes}
+    records = [r for r in log.records() if str(r["episode_id"]) in wanted]
+    return write_summary(out, records, title=f"hsgm: {settings.planner} on {dataset_spec}")
+
+
+def run_local(episodes: Sequence[Episode], dataset: Dataset, settings: EpisodeSettings, concurrency: int,
+              finished: Callable[[EpisodeRecord], None]) -> None:
+    """In this process: one after another, or `concurrency` at once on threads."""
+    scenes = SceneCache()
+    if concurrency == 1:
+        for ep in episodes:
+            finished(run_episode(ep, dataset, settings, scenes))
+        return
+    with ThreadPoolExecutor(max_workers=concurrency, thread_name_prefix="episode") as pool:
+        pending: set[Future[EpisodeRecord]] = set()
+        queue = iter(episodes)
+        _fill(pool, pending, queue, concurrency, lambda ep: run_episode(ep, dataset, settings, scenes))
+        while pending:
+            done, pending = wait(pending, return_when=FIRST_COMPLETED)
+            for fut in done:
+                finished(fut.result())
+            _fill(pool, pending, queue, concurrency, lambda ep: run_episode(ep, dataset, settings, scenes))
+
+
+def _fill(pool: ThreadPoolExecutor, pending: set[Future[EpisodeRecord]], queue: Iterable[Episode], n: int,
+          fn: Callable[[Episode], EpisodeRecord]) -> None:
+    it = iter(queue)
+    while len(pending) < n:
+        ep = next(it, None)
+        if ep is None:
+            return
+        pending.add(pool.submit(fn, ep))
+
+
+def _with_run_dir(settings: EpisodeSettings, out: Path, name: str) -> EpisodeSettings:
+    from dataclasses import replace
+
+    return replace(settings, run_dir=out, dataset_name=name)
+
+
+def _jsonable(value: Any) -> Any:
+    if is_dataclass(value) and not isinstance(value, type):
+        return _jsonable(asdict(value))
+    if isinstance(value, dict):
+        return {str(k): _jsonable(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [_jsonable(v) for v in value]
+    if isinstance(value, Path):
+        return str(value)
+    if isinstance(value, float | int | str | bool) or value is None:
+        return value
+    return repr(value)
+
+
+def _write_run_file(out: Path, dataset_spec: str, settings: EpisodeSettings, run: RunConfig) -> None:
+    """RUN_DIR/run.json: what was run (VLM settings redacted: no key is ever written)."""
+    data = {"dataset": dataset_spec, "planner": settings.planner, "segmenter": settings.segmenter,
+            "vlm": _jsonable(settings.vlm.redacted()), "run": _jsonable(run), "env": _jsonable(settings.env),
+            "started": time.strftime("%Y-%m-%dT%H:%M:%S%z")}
+    (out / "run.json").write_text(json.dumps(data, indent=1))
+
+
+class _Progress:
+    """A rich progress bar: episodes done, ETA and the running success rate."""
+
+    def __init__(self, total: int, done: int, enabled: bool) -> None:
+        self.total, self.done, self.enabled = total, done, enabled
+        self.successes = 0.0
+        self.counted = 0
+        self._bar: Any = None
+        self._task: Any = None
+
+    def __enter__(self) -> _Progress:
+        if self.enabled:
+            from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
+
+            self._bar = Progress(TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(),
+                                 TimeRemainingColumn(), transient=False)
+            self._bar.__enter__()
+            self._task = self._bar.add_task("episodes", total=self.total, completed=self.done)
+        return self
+
+    def advance(self, record: EpisodeRecord) -> None:
+        self.counted += 1
+        self.successes += float(record.get("metrics", {}).get("success", 0.0) or 0.0)
+        if self._bar is not None:
+            sr = 100.0 * self.successes / self.counted
+            err = " (error)" if record.get("error") else ""
+            self._bar.update(self._task, advance=1, description=f"episodes, SR {sr:.1f}%{err}")
+
+    def __exit__(self, *exc: object) -> None:
+        if self._bar is not None:
+            self._bar.__exit__(None, None, None)

@@ -1,0 +1,80 @@
+"""Whole episodes through the runner: oracle success, a bad episode, kill -9 and resume."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from hsgm.eval.episode import EpisodeSettings
+from hsgm.eval.runner import RunConfig, run_evaluation
+from tests.eval.tiny_dataset import write_tiny_dataset
+
+
+def test_oracle_episode_succeeds_in_a_two_room_house(tmp_path: Path) -> None:
+    scenes, data = write_tiny_dataset(tmp_path, n=1)
+    settings = EpisodeSettings(planner="oracle", scenes_dir=scenes, save_images=False)
+    summary = run_evaluation(str(data), settings, RunConfig(progress=False), tmp_path / "run")
+    assert summary["episodes"] == 1 and summary["failures"] == 0
+    assert summary["success"] == 1.0 and summary["spl"] > 0.8
+    rec = json.loads((tmp_path / "run/episodes.jsonl").read_text())
+    assert rec["stopped"] and rec["metrics"]["ne"] < 1.0
+    assert rec["decisions"] >= 1 and rec["timings_ms"]["PU"][1] == rec["steps"]
+
+
+def test_a_bad_episode_fails_alone_with_a_clear_error(tmp_path: Path) -> None:
+    scenes, data = write_tiny_dataset(tmp_path, n=2, bad_start=True)
+    settings = EpisodeSettings(planner="oracle", scenes_dir=scenes, save_images=False)
+    summary = run_evaluation(str(data), settings, RunConfig(progress=False), tmp_path / "run")
+    recs = {r["episode_id"]: r for r in map(json.loads, (tmp_path / "run/episodes.jsonl").read_text().splitlines())}
+    assert "episode 0: field 'start_position'" in recs["0"]["error"]
+    assert recs["1"]["error"] is None and recs["1"]["metrics"]["success"] == 1.0
+    assert summary["episodes"] == 2 and summary["failures"] == 1 and summary["success"] == 0.5
+
+
+def test_vlm_server_down_fails_episodes_after_bounded_retries(tmp_path: Path) -> None:
+    from hsgm.planning.vlm import VLMSettings
+
+    scenes, data = write_tiny_dataset(tmp_path, n=1)
+    vlm = VLMSettings(base_url="http://127.0.0.1:9/v1", retries=1, backoff_s=0.01, timeout_s=2.0)
+    settings = EpisodeSettings(planner="vlm", scenes_dir=scenes, save_images=False, vlm=vlm)
+    os.environ.setdefault("OPENAI_API_KEY", "sk-test-not-a-real-key")
+    summary = run_evaluation(str(data), settings, RunConfig(progress=False), tmp_path / "run")
+    rec = json.loads((tmp_path / "run/episodes.jsonl").read_text())
+    assert rec["error"] and summary["failures"] == 1
+
+
+def test_kill_minus_nine_then_resume_records_every_episode_once(tmp_path: Path) -> None:
+    scenes, data = write_tiny_dataset(tmp_path, n=4)
+    out = tmp_path / "run"
+    cmd = [sys.executable, "-m", "hsgm.cli.main", "eval", "--dataset", str(data), "--scenes-dir", str(scenes),
+           "--planner", "oracle", "--out", str(out), "--no-images", "--json"]
+    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
+    log = out / "episodes.jsonl"
+    deadline = time.time() + 240
+    while time.time() < deadline and (not log.exists() or len(log.read_text().splitlines()) < 1):
+        time.sleep(0.2)
+    os.killpg(proc.pid, signal.SIGKILL)
+    proc.wait()
+    first = log.read_text().splitlines()
+    assert 1 <= len(first) < 4, "the run should have been killed part-way"
+    done = subprocess.run([*cmd, "--resume"], capture_output=True, text=True, timeout=600)
+    assert done.returncode == 0, done.stderr
+    ids = [json.loads(x)["episode_id"] for x in log.read_text().splitlines()]
+    assert sorted(ids) == ["0", "1", "2", "3"]
+    assert json.loads(done.stdout.strip().splitlines()[-1])["episodes"] == 4
+
+
+@pytest.mark.parametrize("flag", ["--workers", "--concurrency"])
+def test_parallel_runs_give_the_same_results(tmp_path: Path, flag: str) -> None:
+    scenes, data = write_tiny_dataset(tmp_path, n=2)
+    settings = EpisodeSettings(planner="oracle", scenes_dir=scenes, save_images=False)
+    run = RunConfig(progress=False, **({"workers": 2} if flag == "--workers" else {"concurrency": 2}))
+    summary = run_evaluation(str(data), settings, run, tmp_path / "run")
+    assert summary["episodes"] == 2 and summary["failures"] == 0 and summary["success"] == 1.0
