@@ -1,0 +1,60 @@
+"""Grounding of parsed landmarks and rooms to semantic-map instances (world frame, metres)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from hsgm.mapping.layers import SemanticInstance, SemanticLayer
+from hsgm.planning.lexicon import ROOM_OBJECTS
+from hsgm.scenes.categories import nearest_color_name
+from hsgm.types import FloatArray
+
+OTHER_FLOOR_PENALTY_M = 8.0  # an instance on another floor counts as this much farther
+COLOUR_MISMATCH_PENALTY_M = 4.0  # a colour that does not match the qualifier
+
+
+def box_distance(point: FloatArray, inst: SemanticInstance) -> float:
+    """Horizontal distance (m) from a point to an instance's axis-aligned box (0 inside)."""
+    d = np.abs(np.asarray(point, dtype=np.float64)[:2] - inst.center[:2]) - 0.5 * inst.extent[:2]
+    return float(np.linalg.norm(np.maximum(d, 0.0)))
+
+
+def box_distances(points: FloatArray, inst: SemanticInstance) -> FloatArray:
+    """(N,) horizontal distances (m) from points (N, 3) to an instance's box."""
+    pts = np.asarray(points, dtype=np.float64).reshape(-1, 3)
+    d = np.abs(pts[:, :2] - inst.center[:2]) - 0.5 * inst.extent[:2]
+    return np.asarray(np.linalg.norm(np.maximum(d, 0.0), axis=1))
+
+
+def ground(
+    semantic: SemanticLayer,
+    position: FloatArray,
+    floor_index: int,
+    landmark: str | None = None,
+    room: str | None = None,
+    qualifier: str | None = None,
+) -> SemanticInstance | None:
+    """The instance best matching a landmark category (else a room's typical objects).
+
+    Nearest first; instances on another floor and colour mismatches are penalised.
+    """
+    if landmark is not None:
+        labels: tuple[str, ...] = (landmark,)
+    elif room is not None:
+        labels = ROOM_OBJECTS.get(room, ())
+    else:
+        return None
+    cands = [i for i in semantic.instances if i.label in labels]
+    if not cands:
+        return None
+    pos = np.asarray(position, dtype=np.float64)
+    best, best_cost = None, np.inf
+    for inst in cands:
+        cost = box_distance(pos, inst)
+        if inst.floor_index != floor_index:
+            cost += OTHER_FLOOR_PENALTY_M
+        if qualifier is not None and landmark is not None and nearest_color_name(inst.color) != qualifier:
+            cost += COLOUR_MISMATCH_PENALTY_M
+        if cost < best_cost:
+            best, best_cost = inst, cost
+    return best

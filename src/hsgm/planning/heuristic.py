@@ -1,0 +1,332 @@
+"""The embedded rule-based planner: no network, no weights (world frame, metres, radians).
+
+VLN: follows the parsed directives of the in-progress subtask; landmarks are grounded to
+semantic instances (rooms through their typical objects); a local waypoint is chosen by
+direction, landmark proximity and novelty; STOP when the subtask's end state holds.
+ObjectNav: explores (unvisited waypoints far from the past path) until the target category
+is in the semantic map, then goes to it and stops close to it.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from hsgm.errors import PlannerError
+from hsgm.mapping.layers import SemanticInstance
+from hsgm.planning.context import (
+    AROUND,
+    LEFT,
+    RIGHT,
+    STOP,
+    Decision,
+    DecisionContext,
+    PlannerAction,
+)
+from hsgm.planning.decompose import decompose
+from hsgm.planning.grounding import box_distance, box_distances, ground
+from hsgm.planning.parse import ground_word, looks_english
+from hsgm.planning.subtasks import STOP_KINDS, TURN_KINDS, Directive, DirectiveKind, Subtask
+from hsgm.types import FloatArray
+
+K = DirectiveKind
+_TURN_BEARING = {K.TURN_LEFT: np.pi / 2, K.TURN_RIGHT: -np.pi / 2, K.TURN_AROUND: np.pi}
+_TURN_ACTION = {K.TURN_LEFT: LEFT, K.TURN_RIGHT: RIGHT, K.TURN_AROUND: AROUND}
+
+
+@dataclass(frozen=True)
+class HeuristicConfig:
+    """Thresholds (m, deg) and waypoint-score weights of the rule-based planner."""
+
+    stop_distance_m: float = 1.0  # STOP when the final landmark's box is this close
+    reach_distance_m: float = 1.5  # an intermediate landmark counts as reached / passed
+    room_distance_m: float = 2.0  # "in the room": this close to one of its typical objects
+    straight_distance_m: float = 3.0  # "go straight" / "exit the room" done after this displacement
+    give_up_distance_m: float = 8.0  # an ungrounded landmark directive is dropped after this
+    lookahead_m: float = 4.0  # an ungrounded directive is done once the next target is this close
+    floor_change_m: float = 1.0  # a height change that counts as having taken the stairs
+    side_min_deg: float = 30.0  # a waypoint is on the left / right between these bearings
+    side_max_deg: float = 150.0
+    improve_m: float = 0.25  # a waypoint must bring the target this much closer to be worth it
+    max_decisions_per_subtask: int = 10  # a non-final subtask is closed (STOP) after this many
+    objectnav_stop_m: float = 0.7  # ObjectNav: STOP this close to the target's box
+    objectnav_settle_m: float = 1.0  # ...or this close when no waypoint gets closer (view points: <= 1 m)
+    w_direction: float = 1.0  # weight of agreement with the wanted bearing
+    w_novelty: float = 1.0  # weight of distance from the past path (capped at 2 m)
+    w_unvisited: float = 0.5  # bonus of an unvisited waypoint
+    w_distance: float = 0.3  # weight of the step length (capped at 3 m)
+
+
+@dataclass
+class _Progress:
+    """Where the planner is inside the in-progress subtask of one episode."""
+
+    key: tuple[object, ...]
+    directive: int = 0
+    start: FloatArray = field(default_factory=lambda: np.zeros(3))
+    start_floor: int = 0
+    turned: bool = False
+    decisions: int = 0
+    reached: bool = False
+    steps: int = 0  # the tracker's step count at the last decision (a drop means a backtrack)
+
+
+class HeuristicPlanner:
+    """Rule-based planner implementing the `Planner` protocol (English instructions only)."""
+
+    name = "heuristic"
+
+    def __init__(self, config: HeuristicConfig | None = None) -> None:
+        self.config = config or HeuristicConfig()
+        self._progress: _Progress | None = None
+
+    def decompose(self, instruction: str) -> list[Subtask]:
+        self._progress = None
+        return decompose(instruction)
+
+    def decide(self, ctx: DecisionContext) -> Decision:
+        t0 = time.perf_counter()
+        if not ctx.language.lower().startswith("en") or not looks_english(ctx.instruction):
+            raise PlannerError(
+                f"episode {ctx.episode_id}: the heuristic planner handles English only "
+                f"(language {ctx.language!r}); use --planner vlm for this episode"
+            )
+        if ctx.task == "objectnav":
+            action, thought = self._objectnav(ctx)
+        else:
+            action, thought = self._vln(ctx)
+        return Decision(
+            action=action,
+            thought=thought,
+            plan=f"action {action.label}",
+            raw_text=thought,
+            latency_s=time.perf_counter() - t0,
+        )
+
+    # ------------------------------------------------------------------ VLN
+    def _state(self, ctx: DecisionContext) -> _Progress:
+        key = (ctx.episode_id, ctx.instruction, ctx.subtask_index, ctx.subtask.text)
+        p = self._progress
+        if p is None or p.key != key or ctx.subtask_steps < p.steps:
+            start = ctx.subtask_start if ctx.subtask_start is not None else ctx.pose.position
+            p = _Progress(key, 0, np.asarray(start, dtype=np.float64).copy(), ctx.floor_index)
+            self._progress = p
+        p.steps = ctx.subtask_steps
+        return p
+
+    def _vln(self, ctx: DecisionContext) -> tuple[PlannerAction, str]:
+        p = self._state(ctx)
+        p.decisions += 1
+        directives = ctx.subtask.directives
+        if not ctx.is_final_subtask and p.decisions > self.config.max_decisions_per_subtask:
+            return STOP, f"subtask {ctx.subtask_index + 1} took too many decisions: closing it"
+        for _ in range(len(directives) + 1):
+            while p.directive < len(directives) and self._done(ctx, p, directives[p.directive]):
+                self._advance(ctx, p)
+            if p.directive >= len(directives):
+                break
+            d = directives[p.directive]
+            acted = self._act(ctx, p, d)
+            if acted is not None:
+                return acted[0], f"{d.kind.value} {d.target or ''}: {acted[1]}".strip()
+            self._advance(ctx, p)  # reached where it stands
+        return STOP, f"subtask {ctx.subtask_index + 1} ({ctx.subtask.text!r}) is done"
+
+    @staticmethod
+    def _advance(ctx: DecisionContext, p: _Progress) -> None:
+        p.directive += 1
+        p.start, p.start_floor = ctx.pose.position.copy(), ctx.floor_index
+        p.turned, p.reached = False, False
+
+    def _target(self, ctx: DecisionContext, d: Directive) -> SemanticInstance | None:
+        landmark = d.landmark
+        if d.kind in (K.GO_UP_STAIRS, K.GO_DOWN_STAIRS):
+            landmark = "stairs"
+        return ground(ctx.semantic, ctx.pose.position, ctx.floor_index, landmark, d.room, d.qualifier)
+
+    def _done(self, ctx: DecisionContext, p: _Progress, d: Directive) -> bool:
+        cfg = self.config
+        moved = float(np.linalg.norm((ctx.pose.position - p.start)[:2]))
+        if d.kind in TURN_KINDS:
+            return p.turned
+        if d.kind in (K.GO_UP_STAIRS, K.GO_DOWN_STAIRS):
+            dz = ctx.pose.position[2] - p.start[2]
+            return ctx.floor_index != p.start_floor or abs(dz) >= cfg.floor_change_m
+        if d.target is None:
+            return d.kind in STOP_KINDS or moved >= cfg.straight_distance_m or p.turned
+        inst = self._target(ctx, d)
+        if inst is None:
+            if d.kind not in STOP_KINDS and self._upcoming_in_sight(ctx, p):
+                return True
+            if d.kind in (K.EXIT_ROOM, K.GO_STRAIGHT) or (d.kind is K.ENTER_ROOM and d.landmark is None):
+                return moved >= cfg.straight_distance_m
+            return not ctx.is_final_subtask and moved >= cfg.give_up_distance_m
+        dist = box_distance(ctx.pose.position, inst)
+        if d.kind is K.EXIT_ROOM:
+            return moved >= cfg.straight_distance_m and dist > cfg.room_distance_m
+        if d.kind in STOP_KINDS or self._is_last_target(ctx, p):
+            return dist <= cfg.stop_distance_m or (p.reached and dist <= cfg.reach_distance_m)
+        radius = cfg.room_distance_m if d.landmark is None else cfg.reach_distance_m
+        return dist <= radius or p.reached
+
+    @staticmethod
+    def _is_last_target(ctx: DecisionContext, p: _Progress) -> bool:
+        """No later directive of the instruction names a target: this one is the goal."""
+        rest = [*ctx.subtask.directives[p.directive + 1 :]]
+        for sub in ctx.subtasks[ctx.subtask_index + 1 :]:
+            rest.extend(sub.directives)
+        return all(d.target is None for d in rest)
+
+    def _upcoming_in_sight(self, ctx: DecisionContext, p: _Progress) -> bool:
+        """The next directive that names a target (here or in a later subtask) is grounded nearby."""
+        later = [d for d in ctx.subtask.directives[p.directive + 1 :] if d.target is not None]
+        for sub in ctx.subtasks[ctx.subtask_index + 1 :]:
+            later.extend(d for d in sub.directives if d.target is not None)
+        if not later:
+            return False
+        inst = self._target(ctx, later[0])
+        return inst is not None and box_distance(ctx.pose.position, inst) <= self.config.lookahead_m
+
+    def _act(self, ctx: DecisionContext, p: _Progress, d: Directive) -> tuple[PlannerAction, str] | None:
+        """The action for directive `d`, or None when it is complete where the agent stands."""
+        if d.kind in TURN_KINDS:
+            return self._turn(ctx, p, d)
+        if d.kind in (K.GO_UP_STAIRS, K.GO_DOWN_STAIRS):
+            return self._stairs(ctx, d)
+        inst = self._target(ctx, d)
+        if d.kind is K.EXIT_ROOM or inst is None:
+            bearing = 0.0 if d.kind in (K.GO_STRAIGHT, K.GO_THROUGH) else None
+            return self._explore(ctx, bearing, away_from=inst)
+        return self._approach(ctx, p, d, inst)
+
+    def _turn(self, ctx: DecisionContext, p: _Progress, d: Directive) -> tuple[PlannerAction, str]:
+        cfg = self.config
+        inst = self._target(ctx, d)
+        if inst is not None and box_distance(ctx.pose.position, inst) > cfg.reach_distance_m:
+            approached = self._approach(ctx, p, d, inst, complete=False)
+            if approached is not None:
+                return approached
+        p.turned = True
+        bearings = self._bearings(ctx)
+        if d.kind is K.TURN_AROUND:
+            side = np.abs(bearings) >= np.deg2rad(cfg.side_max_deg)
+        else:
+            sign = 1.0 if d.kind is K.TURN_LEFT else -1.0
+            b = sign * bearings
+            side = (b >= np.deg2rad(cfg.side_min_deg)) & (b <= np.deg2rad(cfg.side_max_deg))
+        if not np.any(side):
+            return _TURN_ACTION[d.kind], "no waypoint on that side: turning in place"
+        score = self._scores(ctx, _TURN_BEARING[d.kind])
+        score[~side] = -np.inf
+        k = ctx.waypoints[int(np.argmax(score))].id
+        return PlannerAction.to_waypoint(k), f"waypoint {k} lies on that side"
+
+    def _stairs(self, ctx: DecisionContext, d: Directive) -> tuple[PlannerAction, str]:
+        pos = ctx.waypoint_positions()
+        if len(pos) == 0:
+            return LEFT, "no waypoints: looking around for the stairs"
+        sign = 1.0 if d.kind is K.GO_UP_STAIRS else -1.0
+        dz = sign * (pos[:, 2] - ctx.pose.position[2])
+        score = self._scores(ctx, None) + 4.0 * np.clip(dz, -0.5, 1.0)
+        inst = self._target(ctx, d)
+        if inst is not None:
+            score -= box_distances(pos, inst)
+        k = ctx.waypoints[int(np.argmax(score))].id
+        return PlannerAction.to_waypoint(k), f"waypoint {k} leads {'up' if sign > 0 else 'down'}"
+
+    def _approach(
+        self,
+        ctx: DecisionContext,
+        p: _Progress,
+        d: Directive,
+        inst: SemanticInstance,
+        complete: bool = True,
+    ) -> tuple[PlannerAction, str] | None:
+        """Go to the waypoint nearest the instance; None when none gets closer (reached)."""
+        cfg = self.config
+        here = box_distance(ctx.pose.position, inst)
+        pos = ctx.waypoint_positions()
+        where = f"{inst.label} #{inst.id} at {here:.1f} m"
+        if len(pos) == 0:
+            return LEFT, f"{where}, no waypoints: turning"
+        dist = box_distances(pos, inst)
+        order = dist - 0.05 * self._novelty(ctx, pos)
+        i = int(np.argmin(order))
+        if dist[i] > here - cfg.improve_m:
+            if complete and here <= cfg.reach_distance_m + cfg.room_distance_m:
+                p.reached = True
+                return None
+            if not complete:
+                p.turned = True
+                return _TURN_ACTION.get(d.kind, LEFT), f"{where}: turning here"
+        k = ctx.waypoints[i].id
+        return PlannerAction.to_waypoint(k), f"{where}; waypoint {k} is {dist[i]:.1f} m from it"
+
+    # ------------------------------------------------------------ ObjectNav
+    def _objectnav(self, ctx: DecisionContext) -> tuple[PlannerAction, str]:
+        if not ctx.object_goal:
+            raise PlannerError(f"episode {ctx.episode_id}: an ObjectNav context needs object_goal")
+        goal = ctx.object_goal.strip().lower().replace(" ", "_")
+        category = ground_word(goal.replace("_", " "))[0] or goal
+        inst = ground(ctx.semantic, ctx.pose.position, ctx.floor_index, landmark=category)
+        if inst is None:
+            return self._explore(ctx, None)[0], f"{category} not seen yet: exploring"
+        here = box_distance(ctx.pose.position, inst)
+        if here <= self.config.objectnav_stop_m:
+            return STOP, f"{category} #{inst.id} is {here:.2f} m away: stopping"
+        pos = ctx.waypoint_positions()
+        if len(pos) == 0:
+            return LEFT, f"{category} at {here:.1f} m but no waypoints: turning"
+        dist = box_distances(pos, inst)
+        i = int(np.argmin(dist))
+        if dist[i] > here - self.config.improve_m and here <= self.config.objectnav_settle_m:
+            return STOP, f"{category} at {here:.2f} m: no waypoint gets closer, stopping"
+        k = ctx.waypoints[i].id
+        return PlannerAction.to_waypoint(k), f"{category} seen; waypoint {k} is {dist[i]:.1f} m from it"
+
+    # -------------------------------------------------------------- scoring
+    def _bearings(self, ctx: DecisionContext) -> FloatArray:
+        """(K,) bearing (rad, + left) of each waypoint relative to the agent's heading."""
+        pos = ctx.waypoint_positions()
+        if len(pos) == 0:
+            return np.zeros(0)
+        rel = pos[:, :2] - ctx.pose.position[:2]
+        ang = np.arctan2(rel[:, 1], rel[:, 0]) - ctx.pose.yaw
+        return np.asarray((ang + np.pi) % (2 * np.pi) - np.pi)
+
+    def _novelty(self, ctx: DecisionContext, pos: FloatArray) -> FloatArray:
+        """(K,) distance (m, capped at 2) from each waypoint to the past path."""
+        traj = np.asarray(ctx.trajectory, dtype=np.float64).reshape(-1, 3)
+        if len(traj) == 0:
+            return np.full(len(pos), 2.0)
+        d = np.linalg.norm(pos[:, None, :2] - traj[None, ::2, :2], axis=2).min(axis=1)
+        return np.asarray(np.minimum(d, 2.0))
+
+    def _scores(self, ctx: DecisionContext, bearing: float | None) -> FloatArray:
+        """(K,) exploration score: wanted direction, novelty, unvisited, step length."""
+        cfg = self.config
+        pos = ctx.waypoint_positions()
+        reach = np.linalg.norm(pos[:, :2] - ctx.pose.position[:2], axis=1)
+        unvisited = np.array([not w.visited for w in ctx.waypoints], dtype=np.float64)
+        score = (
+            cfg.w_novelty * self._novelty(ctx, pos)
+            + cfg.w_unvisited * unvisited
+            + cfg.w_distance * np.minimum(reach, 3.0)
+        )
+        if bearing is not None:
+            score += cfg.w_direction * 2.0 * np.cos(self._bearings(ctx) - bearing)
+        return np.asarray(score)
+
+    def _explore(
+        self, ctx: DecisionContext, bearing: float | None, away_from: SemanticInstance | None = None
+    ) -> tuple[PlannerAction, str]:
+        if not ctx.waypoints:
+            turned = sum(1 for h in ctx.history[-4:] if h.action.kind is not STOP.kind and h.action.waypoint is None)
+            return (AROUND if turned >= 3 else LEFT), "no waypoints: turning to look around"
+        score = self._scores(ctx, bearing)
+        if away_from is not None:
+            score += 0.5 * np.minimum(box_distances(ctx.waypoint_positions(), away_from), 4.0)
+        k = ctx.waypoints[int(np.argmax(score))].id
+        return PlannerAction.to_waypoint(k), f"exploring: waypoint {k}"

@@ -1,0 +1,129 @@
+"""The oracle planner: a diagnostic upper bound of the map + waypoint + control stack.
+
+It reads the episode's reference path (or goal) from the context, picks the local waypoint
+that best advances along that path (progress by arc length, penalised by lateral offset) and
+STOPs at the goal. World frame, metres.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from hsgm.errors import PlannerError
+from hsgm.planning.context import AROUND, LEFT, RIGHT, STOP, Decision, DecisionContext, PlannerAction
+from hsgm.planning.subtasks import Subtask
+from hsgm.types import FloatArray
+
+
+@dataclass(frozen=True)
+class OracleConfig:
+    """Oracle thresholds (m) and the weight of leaving the reference path."""
+
+    stop_distance_m: float = 0.5  # STOP this close to the goal (well inside the 3 m radius)
+    lateral_weight: float = 1.5  # metres of progress one metre off the path costs
+    z_weight: float = 2.0  # height differences count this much more (other floor = far)
+    min_progress_m: float = 0.2  # a waypoint must advance this much to be worth taking
+
+
+def _project(path: FloatArray, points: FloatArray, z_weight: float) -> tuple[FloatArray, FloatArray]:
+    """(arc length along `path` of each point's projection, distance to the path), both (N,)."""
+    scale = np.array([1.0, 1.0, z_weight])
+    P = path * scale
+    Q = points.reshape(-1, 3) * scale
+    a, b = P[:-1], P[1:]
+    seg = b - a
+    seg_len = np.linalg.norm(seg, axis=1)
+    cum = np.concatenate([[0.0], np.cumsum(seg_len)])
+    denom = np.maximum(seg_len**2, 1e-12)
+    t = np.clip(np.einsum("nsk,sk->ns", Q[:, None, :] - a[None], seg) / denom, 0.0, 1.0)
+    foot = a[None] + t[..., None] * seg[None]
+    dist = np.linalg.norm(Q[:, None, :] - foot, axis=2)  # (N, S)
+    arc = cum[:-1][None] + t * seg_len[None]
+    # prefer the latest segment among near-equal distances, so loops do not pull backwards
+    best = np.argmin(dist - 1e-6 * np.arange(dist.shape[1])[None], axis=1)
+    rows = np.arange(len(Q))
+    return arc[rows, best], dist[rows, best]
+
+
+class OraclePlanner:
+    """Follows the reference path to the goal; needs `reference_path` or `goal_position`."""
+
+    name = "oracle"
+
+    def __init__(self, config: OracleConfig | None = None) -> None:
+        self.config = config or OracleConfig()
+
+    def decompose(self, instruction: str) -> list[Subtask]:
+        """One subtask: the whole instruction (the oracle needs no language)."""
+        text = instruction.strip()
+        start = instruction.find(text) if text else 0
+        return [Subtask(text, (), (start, start + len(text)))]
+
+    def decide(self, ctx: DecisionContext) -> Decision:
+        t0 = time.perf_counter()
+        action, why = self._choose(ctx)
+        return Decision(
+            action=action, thought=why, plan=f"action {action.label}", raw_text=why, latency_s=time.perf_counter() - t0
+        )
+
+    def _path(self, ctx: DecisionContext) -> FloatArray:
+        goal = ctx.goal_position
+        path = ctx.reference_path
+        if path is None or len(path) == 0:
+            if goal is None:
+                raise PlannerError(
+                    f"episode {ctx.episode_id}: the oracle planner needs the episode's reference "
+                    "path or goal position in the DecisionContext (reference_path / goal_position)"
+                )
+            path = np.asarray(goal, dtype=np.float64).reshape(1, 3)
+        path = np.asarray(path, dtype=np.float64).reshape(-1, 3)
+        if goal is not None and np.linalg.norm(path[-1] - np.asarray(goal)) > 1e-6:
+            path = np.vstack([path, np.asarray(goal, dtype=np.float64).reshape(1, 3)])
+        if len(path) == 1:  # a goal only: the straight segment from the agent
+            path = np.vstack([ctx.pose.position, path])
+        return path
+
+    def _choose(self, ctx: DecisionContext) -> tuple[PlannerAction, str]:
+        cfg = self.config
+        path = self._path(ctx)
+        goal = path[-1]
+        scale = np.array([1.0, 1.0, cfg.z_weight])
+        to_goal = float(np.linalg.norm((goal - ctx.pose.position) * scale))
+        if to_goal <= cfg.stop_distance_m:
+            return STOP, f"at the goal ({to_goal:.2f} m)"
+        total = float(np.sum(np.linalg.norm(np.diff(path * scale, axis=0), axis=1)))
+        arc0, lat0 = _project(path, ctx.pose.position, cfg.z_weight)
+        here = total - arc0[0] + cfg.lateral_weight * lat0[0]
+        pos = ctx.waypoint_positions()
+        if len(pos) == 0:
+            return self._turn_toward(ctx, path, arc0[0]) or LEFT, "no waypoints: turning"
+        arc, lat = _project(path, pos, cfg.z_weight)
+        remaining = total - arc + cfg.lateral_weight * lat
+        # near the goal, direct distance decides (the path's end may be off the waypoint grid)
+        direct = np.linalg.norm((pos - goal) * scale, axis=1)
+        remaining = np.minimum(remaining, np.where(direct < 1.5, direct, np.inf))
+        i = int(np.argmin(remaining))
+        if remaining[i] > here - cfg.min_progress_m:
+            if to_goal <= ctx.goal_radius * 0.5:
+                return STOP, f"no waypoint gets closer; goal {to_goal:.2f} m away"
+            turn = self._turn_toward(ctx, path, arc0[0])
+            if turn is not None:
+                return turn, "no waypoint advances: turning toward the path"
+        k = ctx.waypoints[i].id
+        return PlannerAction.to_waypoint(k), f"waypoint {k}: {remaining[i]:.1f} m left on the path"
+
+    def _turn_toward(self, ctx: DecisionContext, path: FloatArray, arc: float) -> PlannerAction | None:
+        """LEFT / RIGHT / AROUND toward the path ~1.5 m ahead; None when it is already ahead."""
+        cum = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(path, axis=0), axis=1))])
+        s = min(arc + 1.5, cum[-1])
+        j = int(np.clip(np.searchsorted(cum, s), 1, len(path) - 1))
+        rel = path[j, :2] - ctx.pose.position[:2]
+        bearing = (np.arctan2(rel[1], rel[0]) - ctx.pose.yaw + np.pi) % (2 * np.pi) - np.pi
+        if abs(bearing) > np.deg2rad(135):
+            return AROUND
+        if abs(bearing) < np.deg2rad(45):
+            return None
+        return LEFT if bearing > 0 else RIGHT

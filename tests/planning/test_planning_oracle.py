@@ -1,0 +1,58 @@
+"""OraclePlanner: follows the reference path by arc-length progress, stops at the goal."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from planning_builders import make_context, waypoints
+
+from hsgm.errors import PlannerError
+from hsgm.planning import AROUND, STOP, OraclePlanner, PlannerAction
+
+WP = PlannerAction.to_waypoint
+L_PATH = np.array([[0.0, 0.0, 0.0], [3.0, 0.0, 0.0], [3.0, 3.0, 0.0]])
+
+
+def decide(**kw: object) -> PlannerAction:
+    return OraclePlanner().decide(make_context("go to the goal", **kw)).action  # type: ignore[arg-type]
+
+
+def test_straight_path_takes_the_waypoint_ahead() -> None:
+    path = np.array([[0.0, 0, 0], [5.0, 0, 0]])
+    assert decide(points=[(0, 2), (2, 0), (-2, 0)], reference_path=path) == WP(2)
+
+
+def test_corner_follows_the_path_not_the_heading() -> None:
+    got = decide(pose=(3.0, 0.2, 0.0), points=[(5, 0), (3, 2), (1, 0)], reference_path=L_PATH, goal_position=L_PATH[-1])
+    assert got == WP(2)
+
+
+def test_stops_at_the_goal() -> None:
+    assert decide(pose=(3.1, 2.8, 1.0), points=[(3, 1)], reference_path=L_PATH) == STOP
+
+
+def test_goal_only_is_enough() -> None:
+    got = decide(points=[(2, 0), (0, 2)], goal_position=np.array([0.0, 4.0, 0.0]))
+    assert got == WP(2)
+
+
+def test_turns_around_when_no_waypoint_advances_and_the_path_is_behind() -> None:
+    path = np.array([[0.0, 0, 0], [-6.0, 0, 0]])
+    assert decide(points=[(2, 0.5)], reference_path=path) == AROUND
+
+
+def test_other_floor_waypoint_on_the_path_beats_a_near_one_off_it() -> None:
+    path = np.array([[0.0, 0, 0], [2.0, 0, 0], [4.0, 0, 1.5], [6.0, 0, 3.0]])
+    wps_xyz = [(2.0, 2.0, 0.0), (3.0, 0.0, 0.75)]
+    ctx = make_context("up", wps=waypoints(wps_xyz), reference_path=path)
+    assert OraclePlanner().decide(ctx).action == WP(2)
+
+
+def test_needs_a_path_or_goal() -> None:
+    with pytest.raises(PlannerError, match="reference path or goal"):
+        decide(points=[(1, 0)])
+
+
+def test_decompose_is_one_subtask() -> None:
+    (s,) = OraclePlanner().decompose("  Walk to the sofa. Then stop.  ")
+    assert s.text == "Walk to the sofa. Then stop." and s.span == (2, 30)
