@@ -6,13 +6,14 @@ PY := $(VENV)/bin/python
 PIP := $(VENV)/bin/pip
 SOURCES := pyproject.toml setup.py $(wildcard src/hsgm/sim/*.cpp)
 APT_PACKAGES := librecast-dev libusb-1.0-0 g++
+TEST_APT_PACKAGES := chromium  # the report test opens pages in headless Chromium
 
-.PHONY: demo test test-yolo lint system-deps install dev yolo clean
+.PHONY: demo test test-yolo lint system-deps test-system-deps install dev yolo clean
 
 demo: $(VENV)/.core
 	$(VENV)/bin/hsgm demo
 
-test: $(VENV)/.dev
+test: $(VENV)/.dev | test-system-deps
 	$(VENV)/bin/pytest
 
 test-yolo: $(VENV)/.yolo
@@ -24,7 +25,13 @@ lint: $(VENV)/.dev
 
 # System libraries: Recast/Detour for the navmesh extension, libusb for Open3D.
 system-deps:
-	@missing=""; for p in $(APT_PACKAGES); do dpkg -s $$p >/dev/null 2>&1 || missing="$$missing $$p"; done; \
+	@$(MAKE) --no-print-directory apt-install PACKAGES="$(APT_PACKAGES)"
+
+test-system-deps:
+	@$(MAKE) --no-print-directory apt-install PACKAGES="$(TEST_APT_PACKAGES)"
+
+apt-install:
+	@missing=""; for p in $(PACKAGES); do dpkg -s $$p >/dev/null 2>&1 || missing="$$missing $$p"; done; \
 	if [ -n "$$missing" ]; then \
 	  if [ "$$(id -u)" = 0 ]; then SUDO=""; elif command -v sudo >/dev/null; then SUDO=sudo; else \
 	    echo "hsgm: please install these Debian packages as root:$$missing" >&2; exit 2; fi; \
@@ -42,11 +49,11 @@ $(VENV)/.core: $(SOURCES) | system-deps $(PY)
 	@touch $@
 
 $(VENV)/.dev: $(SOURCES) | system-deps $(PY)
-	$(PIP) install -q -e '.[dev]'
+	$(PIP) install -q -e '.[dev,viz,ray]'
 	@touch $(VENV)/.core $@
 
 $(VENV)/.yolo: $(VENV)/.dev
-	$(PIP) install -q -e '.[dev,yolo]'
+	$(PIP) install -q -e '.[dev,viz,ray,yolo]'
 	@touch $@
 
 install: $(VENV)/.core

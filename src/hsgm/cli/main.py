@@ -19,12 +19,16 @@ app = typer.Typer(
 
 def _register() -> None:
     from hsgm.cli import bench, dataset, scene
+    from hsgm.cli.demo import demo_command
     from hsgm.cli.eval import eval_command
+    from hsgm.cli.report import report_command
 
     app.add_typer(scene.app, name="scene", help="Inspect, render and generate scenes.")
     app.add_typer(dataset.app, name="dataset", help="Validate, inspect and generate VLN-CE datasets.")
     app.add_typer(bench.app, name="bench", help="Benchmarks that print one JSON object.")
     app.command("eval")(eval_command)
+    app.command("demo")(demo_command)
+    app.command("report")(report_command)
 
 
 def main() -> None:

@@ -89,3 +89,27 @@ def _parse_xyz(text: str) -> np.ndarray:
     if len(values) != 3 or not np.all(np.isfinite(values)):
         raise ConfigError(f"--position must be three finite numbers x,y,z, got '{text}'")
     return np.array(values)
+
+
+@app.command("generate")
+def generate(
+    seed: Annotated[int, typer.Option(help="house seed (same seed -> identical house)")] = 0,
+    floors: Annotated[int, typer.Option(min=1, max=2, help="1 or 2 floors")] = 1,
+    out: Annotated[Path, typer.Option(help="output directory")] = Path("runs/scenes"),
+    navmesh: Annotated[bool, typer.Option(help="tint the navigable area on the top-down PNG")] = True,
+) -> None:
+    """Generate a procedural house: .glb + semantic sidecar + a labelled top-down PNG."""
+    from hsgm.scenes.house import generate_house
+    from hsgm.scenes.io import save_scene
+    from hsgm.scenes.topdown import render_topdown
+
+    scene = generate_house(seed, floors=floors)
+    glb = save_scene(scene, out / f"{scene.name}.glb")
+    nav = None
+    if navmesh:
+        from hsgm.sim.navmesh import NavMesh
+
+        nav = NavMesh.from_scene(scene)
+    png = render_topdown(scene, out / f"{scene.name}.topdown.png", navmesh=nav)
+    for p in (glb, glb.with_name(scene.name + ".semantic.json"), png):
+        print(p)

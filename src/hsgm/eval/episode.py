@@ -21,7 +21,7 @@ from hsgm.datasets.formats import object_goals
 from hsgm.datasets.splits import scene_path
 from hsgm.errors import HsgmError
 from hsgm.eval.metrics import OBJECTNAV_SUCCESS_DISTANCE_M, SUCCESS_DISTANCE_M, episode_metrics, objectnav_metrics
-from hsgm.eval.records import DecisionEntry, EpisodeRecord
+from hsgm.eval.records import DecisionEntry, EpisodeRecord, SubtaskEntry
 from hsgm.eval.scenes import LoadedScene, SceneCache
 from hsgm.geometry.frames import internal_to_habitat
 from hsgm.perception.factory import make_segmenter
@@ -156,12 +156,17 @@ def _run(episode: Episode, dataset: Dataset, settings: EpisodeSettings, loaded: 
         "trajectory": _hab(path), "reference_path": _hab(episode.reference_path),
         "goals": [{"position": _hab(t[None])[0], "radius": (episode.goals[0].radius if episode.goals else 0.1)}
                   for t in targets[:50]],
-        "subtasks": [{"text": s.text, "status": st, "directives": [d.kind.value for d in s.directives],
-                      "end": None} for s, st in zip(agent.subtasks, agent.subtask_statuses(), strict=True)],
-        "subtask_ends": [_hab(p[None])[0] for p in agent.subtask_ends()],
+        "subtasks": _subtasks(agent),
         "decision_log": _decision_log(agent.records, images_dir, settings),
         "frames": frames,
     }
+
+
+def _subtasks(agent: HSGMAgent) -> list[SubtaskEntry]:
+    ends = agent.subtask_ends()
+    return [{"text": s.text, "status": status, "directives": [d.kind.value for d in s.directives],
+             "end": _hab(ends[k][None])[0] if k < len(ends) else None}
+            for k, (s, status) in enumerate(zip(agent.subtasks, agent.subtask_statuses(), strict=True))]
 
 
 def _metrics(episode: Episode, dataset: Dataset, settings: EpisodeSettings, loaded: LoadedScene, path: FloatArray,

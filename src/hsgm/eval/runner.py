@@ -126,6 +126,7 @@ def _jsonable(value: Any) -> Any:
 def _write_run_file(out: Path, dataset_spec: str, settings: EpisodeSettings, run: RunConfig) -> None:
     """RUN_DIR/run.json: what was run (VLM settings redacted: no key is ever written)."""
     data = {"dataset": dataset_spec, "planner": settings.planner, "segmenter": settings.segmenter,
+            "scenes_dir": str(settings.scenes_dir) if settings.scenes_dir else None,
             "vlm": _jsonable(settings.vlm.redacted()), "run": _jsonable(run), "env": _jsonable(settings.env),
             "started": time.strftime("%Y-%m-%dT%H:%M:%S%z")}
     (out / "run.json").write_text(json.dumps(data, indent=1))

@@ -1,1 +1,1 @@
-"""hsgm.viz."""
+"""hsgm.viz: HTML run reports, top-down trajectory maps, episode videos and rerun logs."""
