@@ -1,0 +1,129 @@
+"""Local waypoints A_curr (paper Algorithm 1) on synthetic layers."""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+import pytest
+from decision_scenes import V, floor_patch, wall, without
+
+from hsgm.errors import ConfigError
+from hsgm.mapping.decision_config import LocalWaypointConfig
+from hsgm.mapping.layers import GeometricLayer, SemanticInstance, SemanticLayer
+from hsgm.mapping.local_waypoints import local_waypoints, relative_bearing
+from hsgm.mapping.waypoint_graph import WaypointGraph
+from hsgm.types import Pose
+
+AGENT = Pose(np.array([3.0, 4.0, 0.0]), 0.0)  # facing +x
+
+
+def split_room() -> GeometricLayer:
+    """An 8 x 8 m room with outer walls, split by a solid wall at x in [4.9, 5.0)."""
+    walls = [
+        ((0.0, 8.0), (0.0, 0.1)),
+        ((0.0, 8.0), (7.9, 8.0)),
+        ((0.0, 0.1), (0.0, 8.0)),
+        ((7.9, 8.0), (0.0, 8.0)),
+        ((4.9, 5.0), (0.0, 8.0)),
+    ]
+    nav = floor_patch((0.0, 8.0), (0.0, 8.0))
+    for x, y in walls:
+        nav = without(nav, x, y)
+    return GeometricLayer(V, 0, 0.0, nav_points=nav, obstacle_points=np.concatenate([wall(x, y) for x, y in walls]))
+
+
+@pytest.fixture(scope="module")
+def scene() -> tuple[GeometricLayer, WaypointGraph]:
+    layer = split_room()
+    g = WaypointGraph()
+    g.update(layer)
+    return layer, g
+
+
+def obstacle_distance(p: np.ndarray, obstacles: np.ndarray) -> float:
+    band = (obstacles[:, 2] >= p[2] - 0.05) & (obstacles[:, 2] <= p[2] + 1.2)
+    return float(np.linalg.norm(obstacles[band, :2] - p[:2], axis=1).min())
+
+
+def test_every_waypoint_respects_every_band_and_is_reachable(scene: tuple[GeometricLayer, WaypointGraph]) -> None:
+    layer, g = scene
+    wps = local_waypoints(layer.nav_points, layer, AGENT, g, config=LocalWaypointConfig(max_waypoints=None))
+    assert len(wps) >= 8
+    labels = g.components()
+    agent_node = g.nearest_node(AGENT.position)
+    assert agent_node is not None
+    for w in wps:
+        d_agent = np.linalg.norm(w.position[:2] - AGENT.position[:2])
+        assert 0.3 <= d_agent <= 3.0
+        assert 0.3 <= obstacle_distance(w.position, layer.obstacle_points) <= 2.0
+        assert labels[w.node] == labels[agent_node]
+        assert np.linalg.norm(g.position(w.node) - w.position) <= 0.75
+        assert w.position[0] < 4.9  # nothing behind the solid wall, though it is within 3 m
+        assert not w.visited and w.near_objects == ()
+    assert [w.id for w in wps] == list(range(1, len(wps) + 1))
+
+
+def test_points_behind_the_wall_pass_the_other_filters_without_reachability(
+    scene: tuple[GeometricLayer, WaypointGraph],
+) -> None:
+    layer, g = scene
+    cfg = LocalWaypointConfig(max_waypoints=None, require_reachable=False)
+    wps = local_waypoints(layer.nav_points, layer, AGENT, g, config=cfg)
+    assert any(w.position[0] > 5.0 for w in wps)
+
+
+def test_waypoints_are_numbered_left_to_right(scene: tuple[GeometricLayer, WaypointGraph]) -> None:
+    layer, g = scene
+    wps = local_waypoints(layer.nav_points, layer, AGENT, g, config=LocalWaypointConfig(max_waypoints=None))
+    bearing = relative_bearing(np.array([w.position for w in wps]), AGENT)
+    assert np.all(np.diff(bearing) <= 1e-12)
+
+
+def test_authors_variant_bands_and_heading_filter(scene: tuple[GeometricLayer, WaypointGraph]) -> None:
+    layer, g = scene
+    cfg = replace(LocalWaypointConfig.authors(), max_waypoints=None)
+    wps = local_waypoints(layer.nav_points, layer, AGENT, g, config=cfg)
+    assert wps
+    bearing = np.degrees(np.abs(relative_bearing(np.array([w.position for w in wps]), AGENT)))
+    assert bearing.max() <= 75.0
+    d = np.linalg.norm(np.array([w.position[:2] for w in wps]) - AGENT.position[:2], axis=1)
+    assert d.min() >= 0.4
+
+
+def test_only_the_views_points_make_waypoints(scene: tuple[GeometricLayer, WaypointGraph]) -> None:
+    layer, g = scene
+    ahead = layer.nav_points[layer.nav_points[:, 0] > AGENT.position[0]]
+    wps = local_waypoints(ahead, layer, AGENT, g, config=LocalWaypointConfig(max_waypoints=None))
+    assert wps and all(w.position[0] > AGENT.position[0] for w in wps)
+    assert local_waypoints(np.zeros((0, 3)), layer, AGENT, g) == ()
+
+
+def sofa(x: float, y: float) -> SemanticInstance:
+    return SemanticInstance(7, "sofa", np.array([x, y, 0.4]), np.array([0.4, 0.4, 0.8]), (90, 40, 40), 500, 3)
+
+
+def test_semantic_filter_prefers_and_requires_points_near_objects(
+    scene: tuple[GeometricLayer, WaypointGraph],
+) -> None:
+    layer, g = scene
+    sem = SemanticLayer((sofa(3.0, 1.0),))  # by the wall at y = 0.1, south of the agent
+    everything = local_waypoints(layer.nav_points, layer, AGENT, g, sem, LocalWaypointConfig(max_waypoints=None))
+    near = [w for w in everything if w.near_objects == (7,)]
+    assert 0 < len(near) < len(everything)
+    for w in near:  # box edge within 1.5 m
+        gap = np.maximum(np.abs(w.position[:2] - [3.0, 1.0]) - 0.2, 0.0)
+        assert np.linalg.norm(gap) <= 1.5
+    required = local_waypoints(layer.nav_points, layer, AGENT, g, sem, LocalWaypointConfig(semantic="require"))
+    assert {tuple(w.position) for w in required} == {tuple(w.position) for w in near}
+    capped = local_waypoints(layer.nav_points, layer, AGENT, g, sem, LocalWaypointConfig(max_waypoints=len(near)))
+    assert {tuple(w.position) for w in capped} == {tuple(w.position) for w in near}
+    off = local_waypoints(layer.nav_points, layer, AGENT, g, sem, LocalWaypointConfig(semantic="off"))
+    assert all(w.near_objects == () for w in off)
+
+
+def test_config_is_checked() -> None:
+    with pytest.raises(ConfigError):
+        LocalWaypointConfig(min_agent_m=3.0, max_agent_m=1.0)
+    with pytest.raises(ConfigError):
+        LocalWaypointConfig(semantic="maybe")  # type: ignore[arg-type]
