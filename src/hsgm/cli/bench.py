@@ -46,3 +46,22 @@ def map_(
 
     limit_blas_threads()
     print_json(bench_map(resolve_scene(scene or default_bench_scene()), steps=steps, memory_steps=memory_steps))
+
+
+@app.command("eval")
+def eval_(
+    dataset: Annotated[str, typer.Option(help="dataset name or file")] = "synth-r2r/val_unseen",
+    latency: Annotated[float, typer.Option(help="simulated VLM seconds per call")] = 2.0,
+    concurrency: Annotated[int, typer.Option(min=2, help="episodes in flight for the parallel measurement")] = 16,
+    episodes_c1: Annotated[int, typer.Option(min=1, help="episodes run at concurrency 1")] = 2,
+    episodes_cn: Annotated[int, typer.Option(min=1, help="episodes run at the higher concurrency")] = 16,
+    max_steps: Annotated[int, typer.Option(min=10, help="step cap per episode")] = 60,
+    workers: Annotated[int, typer.Option(min=1, help="worker processes (Ray) for the parallel measurement")] = 1,
+    json_out: Annotated[bool, typer.Option("--json", help="print JSON (always on)")] = True,
+) -> None:
+    """Episodes per hour at concurrency 1 and C against a local simulated VLM server."""
+    from hsgm.eval.bench_eval import bench_eval
+    from hsgm.sim.renderer import limit_blas_threads
+
+    limit_blas_threads()
+    print_json(bench_eval(dataset, latency, concurrency, episodes_c1, episodes_cn, max_steps, workers))

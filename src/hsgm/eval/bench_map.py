@@ -97,7 +97,7 @@ def bench_map(scene: Scene, steps: int = 120, memory_steps: int = 500, seed: int
             times[key].append(dt * 1e3)
     return {
         "scene": scene.name,
-        "triangles": int(len(scene.faces)),
+        "triangles": len(scene.faces),
         "steps_timed": len(times["pu_ms"]),
         "steps_mapped": min(len(poses), memory_steps),
         **{k: round(float(np.median(v)), 2) for k, v in times.items()},
