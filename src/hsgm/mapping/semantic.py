@@ -1,0 +1,210 @@
+"""The semantic map: 3D object instances from 2D instance masks (paper Sec. 3.2).
+
+Each mask is back-projected with its view's depth (strided, depth-clipped) into
+a set of 5 cm voxels (world frame). A new set merges into existing instances of
+the same label when the voxel-set 3D IoU reaches `iou_threshold` (the paper);
+failing that, when enabled, when at least `overlap_ratio` of the smaller set's
+voxels lie within `overlap_distance_m` of the other set, for instances whose
+bounding boxes are at most `fallback_max_gap_m` apart (the authors' code:
+nearest-point overlap >= 25 % within 1 m) -- this catches partial views. Masks giving fewer than
+`min_points` points are dropped. Instances keep their voxel keys (memory
+bounded by the objects' surface area), label, mean colour, observation count
+and floor.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+import numpy.typing as npt
+from scipy.spatial import cKDTree
+
+from hsgm.errors import PerceptionError
+from hsgm.geometry.camera import pixel_rays_optical
+from hsgm.geometry.voxels import pack_keys, unpack_keys, voxel_coords
+from hsgm.mapping.config import SemanticConfig
+from hsgm.mapping.layers import SemanticInstance, SemanticLayer
+from hsgm.types import FloatArray, InstanceMask, Observation, View
+
+Int64Array = npt.NDArray[np.int64]
+
+
+@dataclass
+class _Instance:
+    """Mutable bookkeeping of one instance (internal)."""
+
+    id: int
+    label: str
+    keys: Int64Array  # sorted distinct packed voxel keys
+    color_sum: FloatArray  # (3,) sum of sRGB over all points seen
+    n_color: int
+    n_observations: int
+    floor_index: int
+
+    def ijk_bounds(self) -> tuple[Int64Array, Int64Array]:
+        ijk = unpack_keys(self.keys)
+        return ijk.min(axis=0), ijk.max(axis=0)
+
+
+class _ViewPixels:
+    """A view's strided depth, validity and colours, prepared once per update."""
+
+    def __init__(self, view: View, cfg: SemanticConfig) -> None:
+        s = cfg.pixel_stride
+        d = np.asarray(view.depth)[::s, ::s]
+        self.view = view
+        self.stride = s
+        self.valid = (d > cfg.min_depth_m) & (d <= cfg.max_depth_m)
+        self.depth = d.reshape(-1)
+        self.rays = pixel_rays_optical(view.camera, s).reshape(-1, 3)
+        self.rgb = np.asarray(view.rgb)[::s, ::s].reshape(-1, 3)
+
+    def select(self, mask: npt.NDArray[np.bool_]) -> tuple[FloatArray, FloatArray]:
+        """World points (N, 3) and sRGB (N, 3) of the mask's strided pixels with valid depth."""
+        if mask.shape != self.view.depth.shape:
+            raise PerceptionError(
+                f"mask of shape {mask.shape} does not match the '{self.view.camera.name}' depth image "
+                f"{self.view.depth.shape}; segmenters must return one H x W mask per view"
+            )
+        idx = np.flatnonzero(np.asarray(mask, dtype=bool)[:: self.stride, :: self.stride] & self.valid)
+        T = self.view.T_world_camera
+        p_cam = self.rays[idx] * self.depth[idx, None]
+        return p_cam @ T[:3, :3].T + T[:3, 3], self.rgb[idx].astype(np.float64)
+
+
+def mask_points(view: View, mask: npt.NDArray[np.bool_], cfg: SemanticConfig) -> tuple[FloatArray, FloatArray]:
+    """World points (N, 3) and sRGB (N, 3) of a mask's strided pixels with valid depth."""
+    return _ViewPixels(view, cfg).select(mask)
+
+
+class SemanticMap:
+    """Object instances merged across frames; `snapshot()` gives the `SemanticLayer`."""
+
+    def __init__(self, config: SemanticConfig | None = None) -> None:
+        self.config = config or SemanticConfig()
+        self._instances: dict[int, _Instance] = {}
+        self._next_id = 0
+        self._version = 0
+        self._cached: tuple[int, SemanticLayer] | None = None
+
+    def __len__(self) -> int:
+        return len(self._instances)
+
+    def update(self, obs: Observation, masks: Sequence[InstanceMask], floor_index: int = 0) -> list[int]:
+        """Integrate the masks of one observation; the instance id each mask went to (-1: dropped)."""
+        out = []
+        pixels: dict[str, _ViewPixels] = {}
+        for m in masks:
+            if m.view not in obs.views:
+                raise PerceptionError(
+                    f"a '{m.category}' mask names view '{m.view}', but the observation has "
+                    f"{sorted(obs.views)}; set InstanceMask.view to the camera name"
+                )
+            if m.view not in pixels:
+                pixels[m.view] = _ViewPixels(obs.views[m.view], self.config)
+            out.append(self._add_mask(pixels[m.view], m, floor_index))
+        return out
+
+    def snapshot(self) -> SemanticLayer:
+        if self._cached is None or self._cached[0] != self._version:
+            layer = SemanticLayer(tuple(self._frozen(i) for i in sorted(self._instances.values(), key=lambda i: i.id)))
+            self._cached = (self._version, layer)
+        return self._cached[1]
+
+    def instance_points(self, instance_id: int) -> FloatArray:
+        """Voxel centres (N, 3) of an instance, world frame, metres."""
+        inst = self._instances[instance_id]
+        return (unpack_keys(inst.keys).astype(np.float64) + 0.5) * self.config.voxel_size_m
+
+    @property
+    def nbytes(self) -> int:
+        return int(sum(i.keys.nbytes for i in self._instances.values()))
+
+    # ---- internals -----------------------------------------------------------
+    def _add_mask(self, pixels: _ViewPixels, mask: InstanceMask, floor_index: int) -> int:
+        points, colors = pixels.select(mask.mask)
+        if len(points) < self.config.min_points:
+            return -1
+        keys = np.unique(pack_keys(voxel_coords(points, self.config.voxel_size_m)))
+        matches = self._matches(mask.category, keys)
+        self._version += 1
+        if not matches:
+            iid = self._next_id
+            self._next_id += 1
+            self._instances[iid] = _Instance(iid, mask.category, keys, colors.sum(axis=0), len(colors), 1, floor_index)
+            return iid
+        target = self._instances[matches[0]]
+        for other_id in matches[1:]:
+            other = self._instances.pop(other_id)
+            target.keys = np.union1d(target.keys, other.keys)
+            target.color_sum = target.color_sum + other.color_sum
+            target.n_color += other.n_color
+            target.n_observations = max(target.n_observations, other.n_observations)
+        target.keys = np.union1d(target.keys, keys)
+        target.color_sum = target.color_sum + colors.sum(axis=0)
+        target.n_color += len(colors)
+        target.n_observations += 1
+        target.floor_index = floor_index
+        return target.id
+
+    def _matches(self, label: str, keys: Int64Array) -> list[int]:
+        """Same-label instances to merge with, best first: by IoU, else by the overlap fallback."""
+        cfg = self.config
+        lo, hi = _bounds(keys)
+        margin = int(np.ceil(cfg.fallback_max_gap_m / cfg.voxel_size_m))
+        cands = [
+            i for i in self._instances.values()
+            if i.label == label and _boxes_touch(lo, hi, *i.ijk_bounds(), margin)
+        ]  # fmt: skip
+        if not cands:
+            return []
+        iou = np.array([_iou(keys, c.keys) for c in cands])
+        hits = [cands[k].id for k in np.argsort(-iou) if iou[k] >= cfg.iou_threshold]
+        if hits or not cfg.use_overlap_fallback:
+            return hits
+        close = []
+        for c in cands:
+            ratio = _overlap_ratio(keys, c.keys, cfg.voxel_size_m, cfg.overlap_distance_m)
+            if ratio >= cfg.overlap_ratio:
+                close.append((ratio, c.id))
+        return [cid for _, cid in sorted(close, reverse=True)]
+
+    def _frozen(self, inst: _Instance) -> SemanticInstance:
+        vs = self.config.voxel_size_m
+        lo, hi = inst.ijk_bounds()
+        color = np.clip(np.rint(inst.color_sum / max(inst.n_color, 1)), 0, 255).astype(int)
+        return SemanticInstance(
+            id=inst.id,
+            label=inst.label,
+            center=(lo + hi + 1).astype(np.float64) * 0.5 * vs,
+            extent=(hi - lo + 1).astype(np.float64) * vs,
+            color=(int(color[0]), int(color[1]), int(color[2])),
+            n_points=len(inst.keys),
+            n_observations=inst.n_observations,
+            floor_index=inst.floor_index,
+        )
+
+
+def _bounds(keys: Int64Array) -> tuple[Int64Array, Int64Array]:
+    ijk = unpack_keys(keys)
+    return ijk.min(axis=0), ijk.max(axis=0)
+
+
+def _boxes_touch(lo_a: Int64Array, hi_a: Int64Array, lo_b: Int64Array, hi_b: Int64Array, margin: int) -> bool:
+    return bool(np.all(lo_a <= hi_b + margin) and np.all(lo_b <= hi_a + margin))
+
+
+def _iou(a: Int64Array, b: Int64Array) -> float:
+    """3D IoU of two sorted distinct voxel-key sets."""
+    inter = len(np.intersect1d(a, b, assume_unique=True))
+    return inter / (len(a) + len(b) - inter)
+
+
+def _overlap_ratio(a: Int64Array, b: Int64Array, voxel_size: float, distance: float) -> float:
+    """Share of the smaller set's voxels within `distance` (m) of a voxel of the other set."""
+    small, large = (a, b) if len(a) <= len(b) else (b, a)
+    tree = cKDTree(unpack_keys(large).astype(np.float64) * voxel_size)
+    d, _ = tree.query(unpack_keys(small).astype(np.float64) * voxel_size, k=1, distance_upper_bound=distance + 1e-9)
+    return float(np.mean(np.isfinite(d)))
