@@ -14,6 +14,7 @@ def demo_command(
     out: Annotated[Path, typer.Option(help="run directory (replaced)")] = Path("runs/demo"),
     dataset: Annotated[str, typer.Option(help="dataset name or file")] = "synth-r2r/val_unseen",
     planner: Annotated[str, typer.Option(help="heuristic | oracle")] = "heuristic",
+    max_steps: Annotated[int, typer.Option(min=10, help="step cap per episode (the paper's 200)")] = 200,
 ) -> None:
     """Run the embedded planner on a handful of episodes and write RUN_DIR/index.html."""
     from rich.console import Console
@@ -21,6 +22,7 @@ def demo_command(
 
     from hsgm.eval.episode import EpisodeSettings
     from hsgm.eval.runner import RunConfig, run_evaluation
+    from hsgm.sim.env import EnvConfig
     from hsgm.viz.report import write_report
 
     console = Console()
@@ -28,7 +30,8 @@ def demo_command(
         shutil.rmtree(out)
     console.print(f"[bold]hsgm demo[/bold]: {planner} planner on the first {episodes} episodes of {dataset} "
                   "(the built-in houses and episodes are generated on first use)")
-    run_evaluation(dataset, EpisodeSettings(planner=planner), RunConfig(limit=episodes), out)
+    settings = EpisodeSettings(planner=planner, env=EnvConfig(max_steps=max_steps))
+    run_evaluation(dataset, settings, RunConfig(limit=episodes), out)
     console.print(Markdown((out / "summary.md").read_text()))
     index = write_report(out)
     console.print(f"report: {index.resolve()}")

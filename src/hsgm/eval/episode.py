@@ -73,7 +73,7 @@ def _where(dataset: Dataset, episode: Episode) -> Any:
 
 def _base_record(episode: Episode, settings: EpisodeSettings) -> dict[str, Any]:
     text = episode.instruction.text if episode.instruction else ""
-    tokens = len(episode.instruction.tokens) if episode.instruction and episode.instruction.tokens else len(text.split())
+    tokens = _token_count(episode, text)
     return {
         "episode_id": episode.episode_id, "scene_id": episode.scene_id, "dataset": settings.dataset_name,
         "task": "objectnav" if episode.object_category else "vln", "planner": settings.planner,
@@ -81,6 +81,14 @@ def _base_record(episode: Episode, settings: EpisodeSettings) -> dict[str, Any]:
         "language": episode.instruction.language if episode.instruction else "en-US",
         "error": None, "metrics": {}, "steps": 0, "decisions": 0,
     }
+
+
+def _token_count(episode: Episode, text: str) -> int:
+    """Instruction length in tokens: R2R pads its token ids with 0, so only non-zero ids count."""
+    toks = episode.instruction.tokens if episode.instruction else ()
+    if not toks:
+        return len(text.split())
+    return sum(1 for t in toks if not (isinstance(t, int) and t == 0))
 
 
 def _task(episode: Episode, goal_targets: FloatArray, settings: EpisodeSettings) -> AgentTask:
