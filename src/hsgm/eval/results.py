@@ -10,13 +10,41 @@ from __future__ import annotations
 import json
 import os
 import threading
-from collections.abc import Iterator, Mapping
+from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
 from hsgm.errors import HsgmError
 
 EPISODES_FILE = "episodes.jsonl"
+
+
+def read_records(path: Path) -> tuple[list[dict[str, Any]], bool]:
+    """Records of a results file (first occurrence of each `episode_id`, in file order), read only.
+
+    Returns them and whether a partial last line (a write cut short) was left out.
+    Raises `HsgmError` naming the line when a complete line is not an episode record.
+    """
+    if not path.exists():
+        return [], False
+    lines = path.read_text(encoding="utf-8").split("\n")
+    complete, partial = lines[:-1], bool(lines[-1].strip())
+    seen: set[str] = set()
+    out: list[dict[str, Any]] = []
+    for lineno, line in enumerate(complete, 1):
+        if not line.strip():
+            continue
+        try:
+            rec = json.loads(line)
+        except json.JSONDecodeError as exc:
+            raise HsgmError(f"{path}:{lineno}: not a JSON line ({exc}); fix or remove that line") from exc
+        if not isinstance(rec, dict) or "episode_id" not in rec:
+            raise HsgmError(f"{path}:{lineno}: an episode record needs an 'episode_id' field")
+        key = str(rec["episode_id"])
+        if key not in seen:
+            seen.add(key)
+            out.append(rec)
+    return out, partial
 
 
 class ResultsLog:
@@ -47,28 +75,7 @@ class ResultsLog:
 
     def records(self) -> list[dict[str, Any]]:
         """Finished episode records, first occurrence of each id, in file order."""
-        seen: set[str] = set()
-        out: list[dict[str, Any]] = []
-        for rec in self._iter_lines():
-            key = str(rec.get("episode_id"))
-            if key not in seen:
-                seen.add(key)
-                out.append(rec)
-        return out
-
-    def _iter_lines(self) -> Iterator[dict[str, Any]]:
-        if not self.path.exists():
-            return
-        with open(self.path, encoding="utf-8") as fh:
-            for lineno, line in enumerate(fh, 1):
-                if not line.strip():
-                    continue
-                try:
-                    rec = json.loads(line)
-                except json.JSONDecodeError as exc:
-                    raise HsgmError(f"{self.path}:{lineno}: not a JSON line ({exc}); fix or remove that line") from exc
-                if isinstance(rec, dict) and "episode_id" in rec:
-                    yield rec
+        return read_records(self.path)[0]
 
     def is_done(self, episode_id: str) -> bool:
         return str(episode_id) in self._done

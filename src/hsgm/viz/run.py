@@ -11,6 +11,7 @@ from pathlib import Path
 from typing import Any
 
 from hsgm.errors import HsgmError
+from hsgm.eval.results import read_records as read_results
 
 EPISODES_FILE = "episodes.jsonl"
 SUMMARY_FILE = "summary.json"
@@ -59,25 +60,12 @@ def read_records(run_dir: Path) -> list[dict[str, Any]]:
         raise RunDirError(f"{run_dir}: no such run directory; give the --out directory of an `hsgm eval` run")
     if not path.is_file():
         raise RunDirError(f"{path}: not found; is {run_dir} the output directory of an `hsgm eval` run?")
-    lines = path.read_text(encoding="utf-8").split("\n")
-    complete, tail = lines[:-1], lines[-1]
-    if tail.strip():
+    try:
+        out, partial = read_results(path)
+    except HsgmError as exc:
+        raise RunDirError(str(exc)) from exc
+    if partial:
         _log.warning("%s: ignoring a partial last line (the run may still be writing)", path)
-    seen: set[str] = set()
-    out: list[dict[str, Any]] = []
-    for lineno, line in enumerate(complete, 1):
-        if not line.strip():
-            continue
-        try:
-            rec = json.loads(line)
-        except json.JSONDecodeError as exc:
-            raise RunDirError(f"{path}:{lineno}: not a JSON line ({exc}); fix or remove that line") from exc
-        if not isinstance(rec, dict) or "episode_id" not in rec:
-            raise RunDirError(f"{path}:{lineno}: an episode record needs an 'episode_id' field")
-        key = str(rec["episode_id"])
-        if key not in seen:
-            seen.add(key)
-            out.append(rec)
     if not out:
         raise RunDirError(f"{path}: holds no finished episodes yet; run `hsgm eval` (or wait for it) first")
     return out
