@@ -78,3 +78,23 @@ def test_parallel_runs_give_the_same_results(tmp_path: Path, flag: str) -> None:
     run = RunConfig(progress=False, **({"workers": 2} if flag == "--workers" else {"concurrency": 2}))
     summary = run_evaluation(str(data), settings, run, tmp_path / "run")
     assert summary["episodes"] == 2 and summary["failures"] == 0 and summary["success"] == 1.0
+
+
+def test_images_map_and_reports_come_out_of_a_run(tmp_path: Path) -> None:
+    import numpy as np
+
+    from hsgm.viz.report import write_report
+    from hsgm.viz.rerun_log import write_run_rrds
+
+    scenes, data = write_tiny_dataset(tmp_path, n=1)
+    out = tmp_path / "run"
+    run_evaluation(str(data), EpisodeSettings(planner="oracle", scenes_dir=scenes), RunConfig(progress=False), out)
+    rec = json.loads((out / "episodes.jsonl").read_text())
+    first = rec["decision_log"][0]
+    assert {"front", "bev"} <= set(first["images"]) and all((out / p).is_file() for p in first["images"].values())
+    assert len(rec["frames"]) == rec["steps"] and (out / rec["frames"][-1]).is_file()
+    saved = np.load(out / "episodes" / "0" / "map.npz")
+    assert len(saved["nav"]) > 1000 and len(saved["obstacle"]) > 100
+    assert write_report(out).is_file() and (out / "episodes" / "0.html").is_file()
+    rrd = write_run_rrds(out)[0]
+    assert rrd.read_bytes()[:3] == b"RRF" and b"world/map" in rrd.read_bytes()

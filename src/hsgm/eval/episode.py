@@ -151,6 +151,8 @@ def _run(episode: Episode, dataset: Dataset, settings: EpisodeSettings, loaded: 
         _, _, terminated, truncated, _ = env.step(action)
         positions.append(env.pose.position.copy())
     path = np.array(positions)
+    if images_dir is not None:
+        _save_map(images_dir, agent)
     metrics = _metrics(episode, dataset, settings, loaded, path, targets, env, stopped=terminated)
     return {
         **base, "metrics": metrics, "stopped": bool(terminated), "timed_out": timed_out,
@@ -221,13 +223,24 @@ def _hab(points: FloatArray | None) -> list[list[float]]:
 def _images_dir(settings: EpisodeSettings, episode: Episode) -> Path | None:
     if not settings.save_images or settings.run_dir is None:
         return None
-    d = settings.run_dir / "episodes" / _safe_id(episode.episode_id)
+    d = settings.run_dir / "episodes" / safe_episode_dir(episode.episode_id)
     d.mkdir(parents=True, exist_ok=True)
     return d
 
 
-def _safe_id(episode_id: str) -> str:
+def safe_episode_dir(episode_id: str) -> str:
+    """The folder name of an episode's images under RUN_DIR/episodes/."""
     return "".join(c if c.isalnum() or c in "-_." else "_" for c in episode_id)
+
+
+MAP_FILE = "map.npz"  # per episode: the agent's final geometric map, for the rerun log
+
+
+def _save_map(images_dir: Path, agent: HSGMAgent) -> None:
+    """The active floor's map (voxel centres, internal frame, m) as `episodes/<id>/map.npz`."""
+    layer = agent.map.geometric()
+    np.savez_compressed(images_dir / MAP_FILE, nav=layer.nav_points.astype(np.float32),
+                        obstacle=layer.obstacle_points.astype(np.float32), stair=layer.stair_points.astype(np.float32))
 
 
 def _save_frame(images_dir: Path, settings: EpisodeSettings, step: int, rgb: np.ndarray) -> str:

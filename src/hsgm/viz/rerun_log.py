@@ -155,4 +155,27 @@ def write_run_rrds(run_dir: Path, scenes_dir: Path | None = None) -> list[Path]:
     """A rerun log for every episode of the run; returns their paths."""
     rr = _rerun()
     run = load_run(Path(run_dir))
-    return [_write(rr, run.run_dir, r, scenes_dir or run.scenes_dir, None, None, None) for r in run.records]
+    out = []
+    for r in run.records:
+        points, colors = saved_map(run.run_dir, r)
+        out.append(_write(rr, run.run_dir, r, scenes_dir or run.scenes_dir, None, points, colors))
+    return out
+
+
+_MAP_COLORS = {"nav": (170, 170, 170), "obstacle": (40, 40, 40), "stair": (220, 180, 90)}
+
+
+def saved_map(run_dir: Path, record: Mapping[str, Any]) -> tuple[npt.NDArray[np.float64] | None, npt.NDArray[np.uint8] | None]:
+    """The agent's final map saved with the episode (`episodes/<id>/map.npz`), coloured by class."""
+    from hsgm.eval.episode import MAP_FILE, safe_episode_dir
+
+    path = Path(run_dir) / "episodes" / safe_episode_dir(str(record.get("episode_id", ""))) / MAP_FILE
+    if not path.is_file():
+        return None, None
+    with np.load(path) as data:
+        parts = [(np.asarray(data[k], dtype=np.float64), k) for k in _MAP_COLORS if k in data]
+    if not parts:
+        return None, None
+    points = np.concatenate([p for p, _ in parts])
+    colors = np.concatenate([np.tile(np.array(_MAP_COLORS[k], np.uint8), (len(p), 1)) for p, k in parts])
+    return points, colors
