@@ -27,10 +27,10 @@ class ViewPointConfig:
     """Where view points are looked for and how visibility is tested."""
 
     max_distance_m: float = 1.0  # horizontal distance from the object's box
-    grid_m: float = 0.25  # candidate spacing
+    grid_m: float = 0.1  # candidate spacing (dense, as habitat's: success is within 0.1 m of one)
     eye_height_m: float = 1.2  # camera height above the floor (paper)
     snap_tolerance_m: float = 0.05  # a candidate must snap onto the navmesh within this (xy)
-    max_view_points: int = 24  # per object, spread over the candidates that see it
+    max_view_points: int = 1000  # per object: every visible candidate, so that any spot in reach counts
 
 
 class Visibility:

@@ -73,6 +73,8 @@ def _where(dataset: Dataset, episode: Episode) -> Any:
 
 def _base_record(episode: Episode, settings: EpisodeSettings) -> dict[str, Any]:
     text = episode.instruction.text if episode.instruction else ""
+    if episode.object_category and not text:
+        text = AgentTask.objectnav(episode.object_category).instruction
     tokens = _token_count(episode, text)
     return {
         "episode_id": episode.episode_id, "scene_id": episode.scene_id, "dataset": settings.dataset_name,
@@ -91,20 +93,38 @@ def _token_count(episode: Episode, text: str) -> int:
     return sum(1 for t in toks if not (isinstance(t, int) and t == 0))
 
 
-def _task(episode: Episode, goal_targets: FloatArray, settings: EpisodeSettings) -> AgentTask:
+def _task(episode: Episode, goal_targets: FloatArray, settings: EpisodeSettings, loaded: LoadedScene) -> AgentTask:
+    """The agent's task; the oracle also gets the reference path and the goal (it is scored against them)."""
     oracle = settings.planner == "oracle"
-    reference = episode.gt_locations if episode.gt_locations is not None else episode.reference_path
-    extra: dict[str, Any] = {
-        "episode_id": episode.episode_id,
-        "reference_path": reference if oracle else None,
-        "goal_position": goal_targets[0] if oracle and len(goal_targets) else None,
-    }
+    extra: dict[str, Any] = {"episode_id": episode.episode_id}
     if episode.object_category:
+        if oracle and len(goal_targets):
+            best = _objectnav_oracle_goal(loaded, episode, goal_targets)
+            extra |= {"goal_position": best, "reference_path": loaded.navmesh.shortest_path(episode.start_position, best),
+                      "goal_radius": settings.objectnav_success_m}
         return AgentTask.objectnav(episode.object_category, **extra)
+    if oracle:
+        reference = episode.gt_locations if episode.gt_locations is not None else episode.reference_path
+        extra |= {"reference_path": reference, "goal_position": goal_targets[0] if len(goal_targets) else None}
     text = episode.instruction.text if episode.instruction else ""
     language = episode.instruction.language if episode.instruction else "en-US"
     radius = episode.goals[0].radius if episode.goals else SUCCESS_DISTANCE_M
     return AgentTask(text, kind="vln", language=language, goal_radius=radius, **extra)
+
+
+def _objectnav_oracle_goal(loaded: LoadedScene, episode: Episode, view_points: FloatArray) -> FloatArray:
+    """The oracle's ObjectNav target: of the view points 0.5 m or less from the nearest of the
+    closest few, the one nearest that view point's object side, so that stopping near it stays
+    inside the view-point area (success is within 0.1 m of a view point)."""
+    geo = np.array([loaded.navmesh.geodesic_distance(episode.start_position, v) for v in view_points])
+    finite = np.isfinite(geo)
+    if not finite.any():
+        return np.asarray(view_points[0], dtype=np.float64)
+    first = view_points[int(np.argmin(np.where(finite, geo, np.inf)))]
+    near = view_points[np.linalg.norm(view_points[:, :2] - first[:2], axis=1) <= 1.5]
+    # the view point of that group with the most neighbours: the middle of the covered area
+    crowd = (np.linalg.norm(near[:, None, :2] - near[None, :, :2], axis=2) < 0.5).sum(axis=1)
+    return np.asarray(near[int(np.argmax(crowd))], dtype=np.float64)
 
 
 def _goal_targets(episode: Episode, dataset: Dataset) -> FloatArray:
@@ -133,7 +153,7 @@ def _run(episode: Episode, dataset: Dataset, settings: EpisodeSettings, loaded: 
     env = NavEnv(loaded.scene, loaded.navmesh, settings.env)
     targets = _goal_targets(episode, dataset)
     agent = _build_agent(loaded, settings)
-    agent.reset(_task(episode, targets, settings))
+    agent.reset(_task(episode, targets, settings, loaded))
     env.reset(options={"episode": episode})
     positions = [env.pose.position.copy()]
     frames: list[str] = []
