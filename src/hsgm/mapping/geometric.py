@@ -187,7 +187,7 @@ class GeometricMap:
         """Recluster stairs on the coarse grid; bounding box of columns whose stair status changed."""
         g = self.grid
         ijk = self._tilt_ijk.data - np.array([g.i0, g.j0, self._k_floor])
-        new = stair_cells(ijk, g["up_top"], g.block, self.config.voxel_size_m, self.stairs)
+        new = stair_cells(ijk, g["up_top"], g.block, self.config.voxel_size_m, self.stairs, confirmed=g["stair"])
         diff = new != g["stair"]
         if not diff.any():
             return None

@@ -4,8 +4,10 @@ World frame z-up, metres. From the navigable voxels seen in the current step's v
 denoise and downsample at `voxel_m` (a cell needs `min_cell_fill` of its area in
 voxels; its point is the voxel nearest the cell's centroid), keep points passing the
 graph's cylinder check, then the distance filters (xy distance to the agent, xy
-distance to the nearest obstacle voxel in the agent's height band above the point),
-an optional bearing filter, the reachability filter (the point's nearest graph node is
+distance to the nearest obstacle voxel in the agent's height band above the point;
+points on stairs skip the "at most max_obstacle_m" part: a flight's open side has no
+obstacle near, yet its treads are the only way up; and the part is dropped when no
+point off the stairs passes it: open space far from any wall), an optional bearing filter, the reachability filter (the point's nearest graph node is
 in the agent's connected component), and the semantic filter (objects whose box comes
 within `object_radius_m`: "prefer" keeps those first when capping to
 `max_waypoints`, "require" drops the others). Waypoints are numbered 1..K from left
@@ -102,7 +104,12 @@ def _obstacle_distance_ok(
     if cfg.min_obstacle_m is not None:
         ok &= d_obs >= cfg.min_obstacle_m
     if cfg.max_obstacle_m is not None:
-        ok &= d_obs <= cfg.max_obstacle_m
+        far = d_obs > cfg.max_obstacle_m
+        on_stairs = np.zeros(len(cand), dtype=bool)
+        if far.any() and index.stairs.n_points:
+            on_stairs = index.stairs.any_in_cylinders(cand, g.agent_radius_m, g.cylinder_below_m, g.agent_height_m)
+        if (ok & ~far & ~on_stairs).any():  # else open space: no point off the stairs lies near structure
+            ok &= ~far | on_stairs
     return ok
 
 

@@ -69,6 +69,7 @@ def stair_cells(
     block: int,
     voxel_size: float,
     cfg: StairConfig,
+    confirmed: BoolGrid | None = None,
 ) -> BoolGrid:
     """Columns of the grid (shape of `up_top`, multiples of `block`) inside a staircase.
 
@@ -79,8 +80,9 @@ def stair_cells(
     1. A tilted voxel counts only when an up-facing surface lies at most
        `max_riser_m` above it in its column (a nosing or riser under its tread,
        not the edge of a window frame).
-    2. Clusters are connected components of `block`-column cells holding them
-       (cells one empty cell apart are connected: a flight seen in parts).
+    2. Clusters are connected components of `block`-voxel cubes holding them
+       (cubes one empty cube apart are connected: a flight seen in parts); a
+       plan cell belongs to the cluster holding most of its voxels.
     3. Per cluster a plane z = a x + b y + c is fitted robustly (trimmed least
        squares, final tolerance `plane_tolerance_m`): step edges along a flight lie
        near such an inclined plane.
@@ -93,22 +95,26 @@ def stair_cells(
        floor (a flight starts or ends at the floor; a bed's mattress at 0.55 m
        is no first step).
 
-    The staircase columns are those of the cells holding inliers.
+    The staircase columns are those of the cells holding inliers, plus the columns
+    of the cluster's cells and their one-cell border whose up-facing top lies on
+    the plane (a tread deeper than a cell has tilt-free cells in its middle).
+
+    Hysteresis (`confirmed`: the previous result, same shape): a flight seen from
+    a new place can miss a nosing or two (a height gap) or show a tread off the
+    plane for a step, and a staircase must not blink out of the map. A cluster
+    holding a confirmed column needs only the plane tests (count, inlier share,
+    slope); confirmed columns stay stair unless their cluster fails those.
     """
     shape = up_top.shape
-    empty = np.zeros(shape, dtype=bool)
+    nothing_new = np.zeros(shape, dtype=bool) if confirmed is None else confirmed.copy()
     top = up_top[tilt_ijk[:, 0], tilt_ijk[:, 1]].astype(np.int64)
     below = top - tilt_ijk[:, 2]
     tilt_ijk = tilt_ijk[(top != NO_MAX) & (below >= -1) & (below <= round(cfg.max_riser_m / voxel_size))]
     if not len(tilt_ijk):
-        return empty
+        return nothing_new
     ch, cw = shape[0] // block, shape[1] // block
     cell = (tilt_ijk[:, 0] // block) * cw + tilt_ijk[:, 1] // block
-    occupied = np.bincount(cell, minlength=ch * cw).reshape(ch, cw) > 0
-    near = ndimage.binary_dilation(occupied, np.ones((3, 3), bool))  # bridge one empty cell
-    labels, n = ndimage.label(near, np.ones((3, 3), bool))
-    labels *= occupied
-    lab = labels.reshape(-1)[cell]
+    lab, n, labels = _clusters(tilt_ijk, ch, cw, block)
     xyz = (tilt_ijk.astype(np.float64) + 0.5) * voxel_size
     inl = np.ones(len(lab), dtype=bool)
     for tol in (4 * cfg.plane_tolerance_m, 2 * cfg.plane_tolerance_m, cfg.plane_tolerance_m):
@@ -118,14 +124,89 @@ def stair_cells(
     keep = (n_in >= cfg.min_voxels) & (n_in >= cfg.min_inlier_share * np.bincount(lab, minlength=n + 1))
     slope = np.hypot(coef[:, 0], coef[:, 1])
     keep &= (slope >= cfg.min_slope) & (slope <= cfg.max_slope)
+    plane_ok = keep.copy()
     span, gap = _span_and_gap(lab[inl], tilt_ijk[inl, 2], n + 1)
     keep &= (span * voxel_size >= cfg.min_height_span_m) & (gap * voxel_size <= cfg.max_step_gap_m)
     share, first_step = _treads(up_top, labels, block, coef, voxel_size, cfg)
     keep &= (share >= cfg.min_tread_share) & (first_step <= cfg.max_riser_m)
+    if confirmed is not None:
+        old_cells = confirmed.reshape(ch, block, cw, block).any(axis=(1, 3))
+        keep |= (np.bincount(labels[old_cells], minlength=n + 1) > 0) & plane_ok
     keep[0] = False
     cells = np.zeros(ch * cw, dtype=bool)
     cells[cell[inl & keep[lab]]] = True
-    return np.repeat(np.repeat(cells.reshape(ch, cw), block, axis=0), block, axis=1)
+    columns = _to_columns(cells.reshape(ch, cw), block)
+    kept = np.where(keep[labels], labels, 0)
+    near_kept = np.where(kept > 0, kept, ndimage.maximum_filter(kept, size=3, mode="constant"))
+    columns |= _treads_on_plane(up_top, _to_columns(near_kept, block), keep, coef, voxel_size, cfg)
+    if confirmed is not None:  # hysteresis: only a failed plane test removes a confirmed column
+        columns |= confirmed & _to_columns(_not_contradicted(labels, plane_ok), block)
+    return columns
+
+
+def _not_contradicted(labels: npt.NDArray[np.int64], plane_ok: npt.NDArray[np.bool_]) -> BoolGrid:
+    """Cells whose cluster passes the plane tests; a cell without tilted voxels counts as its
+    neighbours do (passing if one passes, or if none holds tilted voxels)."""
+    held = labels > 0
+    ok = held & plane_ok[labels]
+    square = np.ones((3, 3), bool)
+    free = ndimage.binary_dilation(ok, square) | ~ndimage.binary_dilation(held, square)
+    return np.where(held, ok, free)
+
+
+def _clusters(
+    tilt_ijk: npt.NDArray[np.int64], ch: int, cw: int, block: int
+) -> tuple[npt.NDArray[np.int64], int, npt.NDArray[np.int64]]:
+    """Connected components of the occupied `block`-voxel cubes (26-connected, one empty cube
+    bridged): per voxel label, number of labels, and per 2D cell its most frequent label.
+
+    Cubes, not columns: a railing 0.9 m above a flight's edge shares its cells in plan
+    but not in height, and must not join (and spoil) the flight's plane fit. Voxels
+    below the floor surface and above it are never joined either: a flight going down
+    from this floor lies below it, the railing around its opening above it.
+    """
+    ci, cj, ck = tilt_ijk[:, 0] // block, tilt_ijk[:, 1] // block, tilt_ijk[:, 2] // block
+    ck = ck - 3 * (tilt_ijk[:, 2] < 0)  # two empty layers: below-floor and above-floor never join
+    lo = np.array([ci.min(), cj.min(), ck.min()]) - 1  # crop to the occupied box plus a margin
+    ii, jj, kk = ci - lo[0], cj - lo[1], ck - lo[2]
+    occupied = np.zeros((int(ii.max()) + 2, int(jj.max()) + 2, int(kk.max()) + 2), dtype=bool)
+    occupied[ii, jj, kk] = True
+    near = ndimage.binary_dilation(occupied, np.ones((3, 3, 3), bool))
+    labels3, n = ndimage.label(near, np.ones((3, 3, 3), bool))
+    lab = labels3[ii, jj, kk].astype(np.int64)
+    pairs, counts = np.unique((ci * cw + cj) * (n + 1) + lab, return_counts=True)
+    cells, labs = np.divmod(pairs, n + 1)
+    order = np.lexsort((-counts, cells))
+    first = order[np.r_[True, cells[order][1:] != cells[order][:-1]]]
+    labels = np.zeros(ch * cw, dtype=np.int64)
+    labels[cells[first]] = labs[first]
+    return lab, int(n), labels.reshape(ch, cw)
+
+
+def _to_columns(cells: np.ndarray, block: int) -> np.ndarray:
+    """A per-cell array expanded to the columns of the cells (`block` x `block` each)."""
+    return np.repeat(np.repeat(cells, block, axis=0), block, axis=1)
+
+
+def _treads_on_plane(
+    up_top: npt.NDArray[np.int16],
+    col_lab: npt.NDArray[np.int64],
+    keep: npt.NDArray[np.bool_],
+    coef: FloatArray,
+    voxel_size: float,
+    cfg: StairConfig,
+) -> BoolGrid:
+    """Columns near a kept flight (`col_lab`: its cluster including the bridging cells) whose
+    up-facing top lies on its plane: the middle of a tread deeper than a cell has no tilted
+    voxel, yet it is part of the flight."""
+    i, j = np.nonzero((col_lab > 0) & keep[col_lab] & (up_top != NO_MAX))
+    lab = col_lab[i, j].astype(np.int64)
+    z = (up_top[i, j].astype(np.float64) + 0.5) * voxel_size
+    xy = (np.column_stack([i, j]).astype(np.float64) + 0.5) * voxel_size
+    on = np.abs(z - _plane_z(coef, lab, xy)) <= cfg.plane_tolerance_m
+    out = np.zeros(up_top.shape, dtype=bool)
+    out[i[on], j[on]] = True
+    return out
 
 
 def _fit_planes(
@@ -172,7 +253,7 @@ def _span_and_gap(
 
 def _treads(
     up_top: npt.NDArray[np.int16],
-    labels: npt.NDArray[np.int32],
+    labels: npt.NDArray[np.int64],
     block: int,
     coef: FloatArray,
     voxel_size: float,
