@@ -54,7 +54,7 @@ def box_room(width: float = 4.0, depth: float = 3.0, height: float = WALL_H, cei
     """One empty room, interior [0, width] x [0, depth], floor at z = 0."""
     b = SceneBuilder("box_room")
     b.add_floor(0.0, height)
-    room = b.add_room("living room", 0, [[0, 0], [width, 0], [width, depth], [0, depth]])
+    room = b.add_room("living room", 0, [[0.0, 0.0], [width, 0.0], [width, depth], [0.0, depth]])
     floor = b.new_instance("floor", room, "beige", "wood")
     wall = b.new_instance("wall", room, "white", "plain")
     _slab(b, floor, -WALL_T, -WALL_T, width + WALL_T, depth + WALL_T, 0.0)
