@@ -54,6 +54,7 @@ class Renderer:
         self._tables = self._build(scene)
         self._rays_base = {c.name: self._camera_rays_base(c) for c in self.rig.cameras}
         self._n_rays = sum(len(r) for r in self._rays_base.values())
+        self._ray_buffer = np.empty((self._n_rays, 6), dtype=np.float32)
 
     def _build(self, scene: Scene) -> _FaceTables:
         import open3d as o3d
@@ -99,8 +100,9 @@ class Renderer:
         """Rays (N, 6) [origin, direction] of all cameras, concatenated in rig order.
 
         Base-frame directions are cached per camera; a pose only rotates them by yaw.
+        The array is the renderer's own buffer, overwritten by the next call.
         """
-        out = np.empty((self._n_rays, 6), dtype=np.float32)
+        out = self._ray_buffer  # reused: a fresh 22 MB buffer per step costs page faults
         start = 0
         for cam in self.rig.cameras:
             base = self._rays_base[cam.name]
