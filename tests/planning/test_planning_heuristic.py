@@ -143,7 +143,7 @@ def test_decision_carries_its_reasoning_and_latency(make_ctx: Ctx) -> None:
 
 
 def test_vague_directive_ends_when_the_next_target_is_in_sight(make_ctx: Ctx) -> None:
-    text = "Walk down the hallway, then stop at the sofa."
+    text = "Walk down the hallway, then pass the sofa. Stop at the fridge."
     far = make_ctx(text, points=[(2, 0)], objects=[instance(1, "sofa", (9, 0))])
     assert HeuristicPlanner().decide(far).action == WP(1)  # sofa 8.7 m away: keep going
     near = make_ctx(text, points=[(2, 0)], objects=[instance(1, "sofa", (3.5, 0))])
@@ -164,3 +164,29 @@ def test_the_instructions_last_landmark_is_approached_closely(make_ctx: Ctx) -> 
     assert HeuristicPlanner().decide(last).action == WP(1)
     mid = make_ctx("Walk to the plant and turn left into the kitchen.", points=[(1.0, 0.0)], objects=plant)
     assert HeuristicPlanner().decide(mid).action == STOP  # subtask 1 done, the kitchen comes next
+
+
+def test_final_room_stop_needs_no_object_close_by(make_ctx: Ctx) -> None:
+    text = "Wait inside the kitchen."
+    assert HeuristicPlanner().decide(make_ctx(text, points=AHEAD_LEFT_RIGHT_BACK)).action == STOP  # unseen room
+    near = make_ctx(text, points=AHEAD_LEFT_RIGHT_BACK, objects=[instance(2, "counter", (2.0, 0.0))])
+    assert HeuristicPlanner().decide(near).action == STOP  # 1.7 m from a kitchen object: inside
+    far = make_ctx(text, points=AHEAD_LEFT_RIGHT_BACK, objects=[instance(2, "counter", (5.0, 0.0))])
+    assert HeuristicPlanner().decide(far).action == WP(1)
+
+
+def test_a_long_intermediate_subtask_is_closed_before_backtracking(make_ctx: Ctx) -> None:
+    text = "Walk down the hallway. Stop at the fridge."
+    assert HeuristicPlanner().decide(make_ctx(text, points=[(2, 0)], subtask_steps=10)).action == WP(1)
+    assert HeuristicPlanner().decide(make_ctx(text, points=[(2, 0)], subtask_steps=60)).action == STOP
+    final = make_ctx(text, subtask_index=1, points=[(2, 0)], subtask_steps=60)
+    assert HeuristicPlanner().decide(final).action == WP(1)  # the final subtask keeps looking
+
+
+def test_final_door_stop_and_bounded_search_for_an_unseen_landmark(make_ctx: Ctx) -> None:
+    door = make_ctx("Wait just past the door.", points=AHEAD_LEFT_RIGHT_BACK)
+    assert HeuristicPlanner().decide(door).action == STOP  # doorways are rarely mapped objects
+    planner = HeuristicPlanner()
+    fridge = make_ctx("Stop at the fridge.", points=AHEAD_LEFT_RIGHT_BACK, episode_id="search")
+    actions = [planner.decide(fridge).action for _ in range(11)]
+    assert all(a != STOP for a in actions[:10]) and actions[10] == STOP

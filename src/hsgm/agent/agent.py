@@ -261,7 +261,7 @@ class HSGMAgent:
         for _ in range(self.config.max_decisions_per_step):
             if self.tracker.finished:
                 return self._finish()
-            ctx = self._context(observation, images)
+            ctx = self._context(observation, images, layer)
             with _timed(timings, "VQ"):
                 decision = self._ask(ctx)
             out.append(DecisionRecord(decision, self.tracker.index, ctx.subtask.text,
@@ -346,7 +346,9 @@ class HSGMAgent:
         side = {n: views[n].rgb for n in ("left", "right") if n in views and n in wanted}
         return DecisionImages(front=front, left=side.get("left"), right=side.get("right"), bev=bev)
 
-    def _context(self, observation: Observation, images: DecisionImages) -> DecisionContext:
+    def _context(
+        self, observation: Observation, images: DecisionImages, layer: GeometricLayer | None = None
+    ) -> DecisionContext:
         assert self.tracker is not None and self.tracker.current is not None
         task = self.task
         legal = (*tuple(PlannerAction.to_waypoint(w.id) for w in self._waypoints), LEFT, RIGHT, AROUND, STOP)
@@ -354,7 +356,8 @@ class HSGMAgent:
             instruction=task.instruction, pose=observation.pose, subtask=self.tracker.current,
             subtask_index=self.tracker.index, subtask_count=len(self.subtasks), subtasks=self.subtasks,
             history=tuple(self._decision_history[-8:]), waypoints=self._waypoints,
-            semantic=self.map.semantic(), floor_index=self.map.active_floor, images=images, task=task.kind,
+            semantic=self.map.semantic(), floor_index=self.map.active_floor, geometric=layer, images=images,
+            task=task.kind,
             object_goal=task.object_goal, language=task.language, trajectory=self.history.trajectory,
             subtask_start=self.tracker.anchor(), subtask_steps=self.tracker.steps_in_subtask,
             stop_pending=self.tracker.stop_pending, legal=legal, reference_path=task.reference_path,

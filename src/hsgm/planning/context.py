@@ -14,7 +14,7 @@ import numpy as np
 import numpy.typing as npt
 
 from hsgm.errors import PlannerError
-from hsgm.mapping.layers import SemanticLayer, Waypoint
+from hsgm.mapping.layers import GeometricLayer, SemanticLayer, Waypoint
 from hsgm.planning.subtasks import Subtask
 from hsgm.types import FloatArray, Pose
 
@@ -136,6 +136,7 @@ class DecisionContext:
     waypoints: tuple[Waypoint, ...] = ()
     semantic: SemanticLayer = field(default_factory=SemanticLayer)
     floor_index: int = 0
+    geometric: GeometricLayer | None = None  # the active floor's geometric layer (frontiers), when known
     images: DecisionImages = field(default_factory=DecisionImages)
     task: TaskKind = "vln"
     object_goal: str | None = None  # ObjectNav target category (mpcat40 name)

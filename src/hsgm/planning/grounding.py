@@ -6,11 +6,32 @@ import numpy as np
 
 from hsgm.mapping.layers import SemanticInstance, SemanticLayer
 from hsgm.planning.lexicon import ROOM_OBJECTS
-from hsgm.scenes.categories import nearest_color_name
+from hsgm.scenes.categories import COLOR_NAMES
 from hsgm.types import FloatArray
 
 OTHER_FLOOR_PENALTY_M = 8.0  # an instance on another floor counts as this much farther
 COLOUR_MISMATCH_PENALTY_M = 4.0  # a colour that does not match the qualifier
+MIN_SHADE = 0.55  # darkest directional shading of a lit surface (observed = shade x albedo)
+COLOUR_MARGIN = 40.0  # sRGB distance beyond the best name that still counts as a match
+
+_NAMES = tuple(COLOR_NAMES)
+_REFS = np.array([COLOR_NAMES[n] for n in _NAMES], dtype=np.float64)
+
+
+def shade_tolerant_distances(rgb: tuple[int, int, int]) -> FloatArray:
+    """(C,) sRGB distance from an observed mean colour to each COLOR_NAMES entry, under the best
+    brightening in [1, 1/MIN_SHADE] (shading darkens a surface, so dim white still reads white)."""
+    o = np.asarray(rgb, dtype=np.float64)
+    scale = np.clip(_REFS @ o / max(float(o @ o), 1e-9), 1.0, 1.0 / MIN_SHADE)
+    return np.asarray(np.linalg.norm(scale[:, None] * o[None, :] - _REFS, axis=1))
+
+
+def colour_matches(rgb: tuple[int, int, int], name: str | None, margin: float = COLOUR_MARGIN) -> bool:
+    """True when `name` is not a colour, or is within `margin` of the best-fitting colour name."""
+    if name is None or name not in COLOR_NAMES:
+        return True
+    d = shade_tolerant_distances(rgb)
+    return bool(d[_NAMES.index(name)] <= d.min() + margin)
 
 
 def box_distance(point: FloatArray, inst: SemanticInstance) -> float:
@@ -53,7 +74,7 @@ def ground(
         cost = box_distance(pos, inst)
         if inst.floor_index != floor_index:
             cost += OTHER_FLOOR_PENALTY_M
-        if qualifier is not None and landmark is not None and nearest_color_name(inst.color) != qualifier:
+        if landmark is not None and not colour_matches(inst.color, qualifier):
             cost += COLOUR_MISMATCH_PENALTY_M
         if cost < best_cost:
             best, best_cost = inst, cost

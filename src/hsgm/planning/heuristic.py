@@ -1,10 +1,15 @@
 """The embedded rule-based planner: no network, no weights (world frame, metres, radians).
 
-VLN: follows the parsed directives of the in-progress subtask; landmarks are grounded to
-semantic instances (rooms through their typical objects); a local waypoint is chosen by
-direction, landmark proximity and novelty; STOP when the subtask's end state holds.
-ObjectNav: explores (unvisited waypoints far from the past path) until the target category
-is in the semantic map, then goes to it and stops close to it.
+VLN: the instruction's final landmark organises the episode (`goal.py`): once an instance
+that may stand for it is mapped (right category, named colour, this floor, past the stairs
+and any earlier mention of the category, not beside the start) the agent heads for it and
+STOPs every remaining subtask within ~1 m of it. Until then it follows the parsed directives
+of the in-progress subtask as direction hints under tight budgets (decisions per directive
+and per subtask, steps per subtask); landmarks are grounded to semantic instances (rooms
+through their typical objects); a local waypoint is chosen by direction, landmark proximity,
+novelty and frontier cells (`frontier.py`).
+ObjectNav: explores the same way until the target category is mapped on this floor (else,
+after a budget, takes the mapped stairs, `floors.py`), then goes to it and stops close to it.
 """
 
 from __future__ import annotations
@@ -15,7 +20,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from hsgm.errors import PlannerError
-from hsgm.mapping.layers import SemanticInstance
+from hsgm.mapping.layers import SemanticInstance, SemanticLayer
 from hsgm.planning.context import (
     AROUND,
     LEFT,
@@ -26,9 +31,13 @@ from hsgm.planning.context import (
     PlannerAction,
 )
 from hsgm.planning.decompose import decompose
+from hsgm.planning.floors import stair_distances, stairs_direction
+from hsgm.planning.frontier import frontier_cells, frontier_scores
+from hsgm.planning.goal import FinalGoal, final_goal, ground_final
 from hsgm.planning.grounding import box_distance, box_distances, ground
 from hsgm.planning.parse import ground_word, looks_english
 from hsgm.planning.subtasks import STOP_KINDS, TURN_KINDS, Directive, DirectiveKind, Subtask
+from hsgm.scenes.categories import COLOR_NAMES, STRUCTURE
 from hsgm.types import FloatArray
 
 K = DirectiveKind
@@ -46,17 +55,26 @@ class HeuristicConfig:
     straight_distance_m: float = 3.0  # "go straight" / "exit the room" done after this displacement
     give_up_distance_m: float = 8.0  # an ungrounded landmark directive is dropped after this
     lookahead_m: float = 4.0  # an ungrounded directive is done once the next target is this close
-    floor_change_m: float = 1.0  # a height change that counts as having taken the stairs
+    floor_change_m: float = 1.8  # a height change that counts as having taken the stairs (storey ~2.8 m)
     side_min_deg: float = 30.0  # a waypoint is on the left / right between these bearings
     side_max_deg: float = 150.0
     improve_m: float = 0.25  # a waypoint must bring the target this much closer to be worth it
-    max_decisions_per_subtask: int = 10  # a non-final subtask is closed (STOP) after this many
+    max_decisions_per_subtask: int = 4  # a non-final subtask is closed (STOP) after this many
+    subtask_step_budget: int = 50  # a non-final subtask is closed after this many agent steps (before backtracking)
+    max_ungrounded_decisions: int = 2  # an unseen intermediate landmark / room is dropped after this many
+    final_search_decisions: int = 10  # an unseen final landmark is searched for this many decisions, then STOP
+    final_from_fraction: float = 0.5  # an uncoloured final landmark counts from this fraction of the subtasks on
+    final_stop_m: float = 1.0  # STOP this close to the box of the instruction's final landmark
+    final_settle_m: float = 2.0  # ...or this close when no waypoint gets closer (success radius: 3 m)
+    start_exclude_m: float = 2.5  # an instance this close to the episode start is not the goal (goals lie >= 5 m away)
     objectnav_stop_m: float = 0.7  # ObjectNav: STOP this close to the target's box
-    objectnav_settle_m: float = 1.0  # ...or this close when no waypoint gets closer (view points: <= 1 m)
+    objectnav_settle_m: float = 0.8  # ...or this close when no waypoint gets closer (view points: <= 1 m)
+    objectnav_floor_decisions: int = 10  # ObjectNav: target unseen after this many decisions on a floor: take the stairs
     w_direction: float = 1.0  # weight of agreement with the wanted bearing
     w_novelty: float = 1.0  # weight of distance from the past path (capped at 2 m)
     w_unvisited: float = 0.5  # bonus of an unvisited waypoint
     w_distance: float = 0.3  # weight of the step length (capped at 3 m)
+    w_frontier: float = 1.0  # weight of the frontier cells (unexplored space) near a waypoint
 
 
 @dataclass
@@ -69,6 +87,7 @@ class _Progress:
     start_floor: int = 0
     turned: bool = False
     decisions: int = 0
+    directive_decisions: int = 0  # decisions spent on the current directive
     reached: bool = False
     steps: int = 0  # the tracker's step count at the last decision (a drop means a backtrack)
 
@@ -81,6 +100,12 @@ class HeuristicPlanner:
     def __init__(self, config: HeuristicConfig | None = None) -> None:
         self.config = config or HeuristicConfig()
         self._progress: _Progress | None = None
+        self._episode: tuple[object, ...] | None = None
+        self._ends: dict[int, FloatArray] = {}  # subtask index -> where it ended (P_k)
+        self._start: FloatArray = np.zeros(3)  # where the episode began
+        self._start_floor = 0  # the active floor index at the episode's first decision
+        self._frontier: FloatArray = np.zeros((0, 2))
+        self._floor_decisions: dict[tuple[object, ...], int] = {}  # ObjectNav: decisions per (episode, floor)
 
     def decompose(self, instruction: str) -> list[Subtask]:
         self._progress = None
@@ -93,6 +118,7 @@ class HeuristicPlanner:
                 f"episode {ctx.episode_id}: the heuristic planner handles English only "
                 f"(language {ctx.language!r}); use --planner vlm for this episode"
             )
+        self._frontier = frontier_cells(ctx.geometric) if ctx.geometric is not None else np.zeros((0, 2))
         if ctx.task == "objectnav":
             action, thought = self._objectnav(ctx)
         else:
@@ -116,12 +142,70 @@ class HeuristicPlanner:
         p.steps = ctx.subtask_steps
         return p
 
+    def _remember_ends(self, ctx: DecisionContext) -> None:
+        """Keep P_{k-1} (the current subtask's start) per episode, for the final goal's exclusions."""
+        episode = (ctx.episode_id, ctx.instruction)
+        if episode != self._episode:
+            traj = np.asarray(ctx.trajectory, dtype=np.float64).reshape(-1, 3)
+            first = ctx.subtask_start if ctx.subtask_index == 0 and ctx.subtask_start is not None else None
+            start = first if first is not None else (traj[0] if len(traj) else ctx.pose.position)
+            self._episode, self._ends = episode, {}
+            self._start = np.asarray(start, dtype=np.float64).copy()
+            self._start_floor = ctx.floor_index
+        if ctx.subtask_index > 0 and ctx.subtask_start is not None:
+            self._ends[ctx.subtask_index - 1] = np.asarray(ctx.subtask_start, dtype=np.float64).copy()
+
+    def _final_instance(self, ctx: DecisionContext) -> tuple[FinalGoal, SemanticInstance] | None:
+        """The instruction's final landmark when an instance that may stand for it is mapped."""
+        goal = final_goal(ctx.subtasks or (ctx.subtask,))
+        if goal is None:
+            return None
+        coloured = goal.directive.qualifier in COLOR_NAMES
+        if not coloured and ctx.subtask_index < self.config.final_from_fraction * (ctx.subtask_count - 1):
+            return None  # a plain "table" / "picture" seen early is rarely the one meant
+        if goal.stairs_until >= 0 and ctx.floor_index == self._start_floor:
+            return None  # the instruction takes the stairs: the goal is not on the start floor
+        exclude = tuple(e for k, e in self._ends.items() if k <= goal.earlier_until)
+        far = tuple(
+            i
+            for i in ctx.semantic.instances
+            if box_distance(self._start, i) >= self.config.start_exclude_m and self._on_this_floor(ctx, i)
+        )
+        semantic = SemanticLayer(far)
+        inst = ground_final(goal, semantic, ctx.pose.position, ctx.floor_index, ctx.subtask_index, exclude)
+        return None if inst is None else (goal, inst)
+
+    def _head_for_goal(self, ctx: DecisionContext, inst: SemanticInstance) -> tuple[PlannerAction, str]:
+        """Go to the waypoint nearest the final landmark; STOP (every subtask left) once close."""
+        cfg = self.config
+        here = box_distance(ctx.pose.position, inst)
+        where = f"final landmark {inst.label} #{inst.id} at {here:.1f} m"
+        if here <= cfg.final_stop_m:
+            return STOP, f"{where}: stopping"
+        pos = ctx.waypoint_positions()
+        if len(pos) == 0:
+            return (STOP if here <= cfg.final_settle_m else LEFT), f"{where}, no waypoints"
+        dist = box_distances(pos, inst)
+        i = int(np.argmin(dist - 0.05 * self._novelty(ctx, pos)))
+        if dist[i] > here - cfg.improve_m:
+            if here <= cfg.final_settle_m:
+                return STOP, f"{where}: no waypoint gets closer, stopping"
+            score = self._scores(ctx, None) - np.minimum(dist, 8.0)
+            i = int(np.argmax(score))
+        k = ctx.waypoints[i].id
+        return PlannerAction.to_waypoint(k), f"{where}; waypoint {k} is {dist[i]:.1f} m from it"
+
     def _vln(self, ctx: DecisionContext) -> tuple[PlannerAction, str]:
+        self._remember_ends(ctx)
+        final = self._final_instance(ctx)
+        if final is not None:
+            return self._head_for_goal(ctx, final[1])
         p = self._state(ctx)
         p.decisions += 1
         directives = ctx.subtask.directives
-        if not ctx.is_final_subtask and p.decisions > self.config.max_decisions_per_subtask:
-            return STOP, f"subtask {ctx.subtask_index + 1} took too many decisions: closing it"
+        too_long = p.decisions > self.config.max_decisions_per_subtask or ctx.subtask_steps >= self.config.subtask_step_budget
+        if not ctx.is_final_subtask and too_long:
+            return STOP, f"subtask {ctx.subtask_index + 1} took too long: closing it"
         for _ in range(len(directives) + 1):
             while p.directive < len(directives) and self._done(ctx, p, directives[p.directive]):
                 self._advance(ctx, p)
@@ -130,6 +214,7 @@ class HeuristicPlanner:
             d = directives[p.directive]
             acted = self._act(ctx, p, d)
             if acted is not None:
+                p.directive_decisions += 1
                 return acted[0], f"{d.kind.value} {d.target or ''}: {acted[1]}".strip()
             self._advance(ctx, p)  # reached where it stands
         return STOP, f"subtask {ctx.subtask_index + 1} ({ctx.subtask.text!r}) is done"
@@ -138,7 +223,7 @@ class HeuristicPlanner:
     def _advance(ctx: DecisionContext, p: _Progress) -> None:
         p.directive += 1
         p.start, p.start_floor = ctx.pose.position.copy(), ctx.floor_index
-        p.turned, p.reached = False, False
+        p.turned, p.reached, p.directive_decisions = False, False, 0
 
     def _target(self, ctx: DecisionContext, d: Directive) -> SemanticInstance | None:
         landmark = d.landmark
@@ -158,14 +243,22 @@ class HeuristicPlanner:
             return d.kind in STOP_KINDS or moved >= cfg.straight_distance_m or p.turned
         inst = self._target(ctx, d)
         if inst is None:
+            if d.kind in STOP_KINDS and (d.landmark is None or d.landmark in STRUCTURE):
+                return True  # "wait inside the landing", "wait just past the door": the directives led here
+            if d.kind in STOP_KINDS and p.directive_decisions >= cfg.final_search_decisions:
+                return True  # the final landmark stays unseen: stop rather than run out of steps
             if d.kind not in STOP_KINDS and self._upcoming_in_sight(ctx, p):
                 return True
+            gave_up = p.directive_decisions >= cfg.max_ungrounded_decisions and not ctx.is_final_subtask
             if d.kind in (K.EXIT_ROOM, K.GO_STRAIGHT) or (d.kind is K.ENTER_ROOM and d.landmark is None):
-                return moved >= cfg.straight_distance_m
-            return not ctx.is_final_subtask and moved >= cfg.give_up_distance_m
+                return moved >= cfg.straight_distance_m or gave_up
+            return gave_up or (not ctx.is_final_subtask and moved >= cfg.give_up_distance_m)
         dist = box_distance(ctx.pose.position, inst)
         if d.kind is K.EXIT_ROOM:
-            return moved >= cfg.straight_distance_m and dist > cfg.room_distance_m
+            out = moved >= cfg.straight_distance_m and dist > cfg.room_distance_m
+            return out or (p.directive_decisions >= cfg.max_ungrounded_decisions and not ctx.is_final_subtask)
+        if d.kind in STOP_KINDS and d.landmark is None:
+            return dist <= cfg.room_distance_m or p.reached
         if d.kind in STOP_KINDS or self._is_last_target(ctx, p):
             return dist <= cfg.stop_distance_m or (p.reached and dist <= cfg.reach_distance_m)
         radius = cfg.room_distance_m if d.landmark is None else cfg.reach_distance_m
@@ -233,6 +326,8 @@ class HeuristicPlanner:
         inst = self._target(ctx, d)
         if inst is not None:
             score -= box_distances(pos, inst)
+        elif ctx.geometric is not None and len(ctx.geometric.stair_points):
+            score -= np.minimum(stair_distances(ctx.geometric, pos), 10.0)
         k = ctx.waypoints[int(np.argmax(score))].id
         return PlannerAction.to_waypoint(k), f"waypoint {k} leads {'up' if sign > 0 else 'down'}"
 
@@ -271,7 +366,15 @@ class HeuristicPlanner:
         goal = ctx.object_goal.strip().lower().replace(" ", "_")
         category = ground_word(goal.replace("_", " "))[0] or goal
         inst = ground(ctx.semantic, ctx.pose.position, ctx.floor_index, landmark=category)
-        if inst is None:
+        key = (ctx.episode_id, ctx.object_goal, ctx.floor_index)
+        if all(k[:2] != key[:2] for k in self._floor_decisions):
+            self._floor_decisions = {}  # a new episode
+        self._floor_decisions[key] = self._floor_decisions.get(key, 0) + 1
+        if inst is None or not self._on_this_floor(ctx, inst):
+            if inst is not None or self._floor_decisions[key] > self.config.objectnav_floor_decisions:
+                switched = self._take_stairs(ctx)
+                if switched is not None:
+                    return switched[0], f"{category} not on this floor: {switched[1]}"
             return self._explore(ctx, None)[0], f"{category} not seen yet: exploring"
         here = box_distance(ctx.pose.position, inst)
         if here <= self.config.objectnav_stop_m:
@@ -281,10 +384,35 @@ class HeuristicPlanner:
             return LEFT, f"{category} at {here:.1f} m but no waypoints: turning"
         dist = box_distances(pos, inst)
         i = int(np.argmin(dist))
-        if dist[i] > here - self.config.improve_m and here <= self.config.objectnav_settle_m:
-            return STOP, f"{category} at {here:.2f} m: no waypoint gets closer, stopping"
+        if dist[i] > here - self.config.improve_m:
+            if here <= self.config.objectnav_settle_m:
+                return STOP, f"{category} at {here:.2f} m: no waypoint gets closer, stopping"
+            i = int(np.argmax(self._scores(ctx, None) - np.minimum(dist, 8.0)))  # look around it
         k = ctx.waypoints[i].id
         return PlannerAction.to_waypoint(k), f"{category} seen; waypoint {k} is {dist[i]:.1f} m from it"
+
+    @staticmethod
+    def _on_this_floor(ctx: DecisionContext, inst: SemanticInstance) -> bool:
+        """The instance was mapped on the active floor and its bottom lies within this storey's height."""
+        if inst.floor_index != ctx.floor_index:
+            return False
+        if ctx.geometric is None:
+            return True
+        bottom = float(inst.center[2] - 0.5 * inst.extent[2]) - ctx.geometric.floor_height
+        return -0.5 <= bottom <= 2.0
+
+    def _take_stairs(self, ctx: DecisionContext) -> tuple[PlannerAction, str] | None:
+        """The waypoint that leads onto the mapped stairs (toward the other floor); None when none are mapped."""
+        geo = ctx.geometric
+        sign = None if geo is None else stairs_direction(geo)
+        pos = ctx.waypoint_positions()
+        if geo is None or sign is None or len(pos) == 0:
+            return None
+        to_stairs = np.minimum(stair_distances(geo, pos), 10.0)
+        rise = sign * (pos[:, 2] - ctx.pose.position[2])
+        score = -to_stairs + 4.0 * np.clip(rise, -0.5, 1.0) + 0.3 * self._novelty(ctx, pos)
+        k = ctx.waypoints[int(np.argmax(score))].id
+        return PlannerAction.to_waypoint(k), f"waypoint {k} leads {'up' if sign > 0 else 'down'} the stairs"
 
     # -------------------------------------------------------------- scoring
     def _bearings(self, ctx: DecisionContext) -> FloatArray:
@@ -314,6 +442,7 @@ class HeuristicPlanner:
             cfg.w_novelty * self._novelty(ctx, pos)
             + cfg.w_unvisited * unvisited
             + cfg.w_distance * np.minimum(reach, 3.0)
+            + cfg.w_frontier * frontier_scores(self._frontier, pos)
         )
         if bearing is not None:
             score += cfg.w_direction * 2.0 * np.cos(self._bearings(ctx) - bearing)
