@@ -20,7 +20,7 @@ import numpy as np
 
 from hsgm.agent.config import OBJECTNAV_TEMPLATE, AgentConfig
 from hsgm.agent.records import DecisionRecord, StepRecord
-from hsgm.agent.views import points_seen_in_view
+from hsgm.agent.views import nav_points_in_views
 from hsgm.control.follower import FollowStatus, PathFollower
 from hsgm.control.straight import StraightLineController
 from hsgm.control.stuck import StuckDetector
@@ -328,8 +328,8 @@ class HSGMAgent:
         return prim
 
     def _local_waypoints(self, observation: Observation, layer: GeometricLayer) -> tuple[Waypoint, ...]:
-        seen = [points_seen_in_view(layer.nav_points, v) for v in observation.views.values()]
-        view_nav = np.concatenate(seen) if seen else np.zeros((0, 3))
+        reach = self.config.decision.local.max_agent_m + 0.5
+        view_nav = nav_points_in_views(layer.nav_points, observation.views.values(), observation.pose.position, reach)
         wps = local_waypoints(view_nav, layer, observation.pose, self.graph, self.map.semantic(self.map.active_floor),
                               self.config.decision.local)
         return self.history.mark_visited(wps)

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from collections.abc import Iterable
+
 import numpy as np
 
 from hsgm.geometry.camera import project_points
@@ -26,3 +28,16 @@ def points_seen_in_view(points: FloatArray, view: View, tolerance_m: float = 0.1
     d = view.depth[v[idx], u[idx]]
     visible = (d <= 0) | (z[idx] <= d + tolerance_m)
     return pts[idx[visible]]
+
+
+def nav_points_in_views(nav_points: FloatArray, views: Iterable[View], agent_xyz: FloatArray,
+                        radius_m: float = 3.5) -> FloatArray:
+    """Navigable points within `radius_m` (xy) of the agent that any of `views` sees (N, 3).
+
+    The crop comes first: local waypoints lie at most 3 m from the agent, and
+    projecting the whole map into every view would cost more than the rest of WG.
+    """
+    pts = np.asarray(nav_points, dtype=np.float64).reshape(-1, 3)
+    near = pts[np.sum((pts[:, :2] - np.asarray(agent_xyz)[:2]) ** 2, axis=1) <= radius_m**2]
+    seen = [points_seen_in_view(near, v) for v in views]
+    return np.concatenate(seen) if seen else np.zeros((0, 3))

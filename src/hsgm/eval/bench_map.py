@@ -15,7 +15,7 @@ from typing import Any
 
 import numpy as np
 
-from hsgm.agent.views import points_seen_in_view
+from hsgm.agent.views import nav_points_in_views
 from hsgm.control.astar import astar
 from hsgm.datasets.gt import follow
 from hsgm.mapping.bev import rasterize_bev
@@ -84,7 +84,8 @@ def bench_map(scene: Scene, steps: int = 120, memory_steps: int = 500, seed: int
             continue
         layer = hsgm_map.geometric()
         graph.update(layer)
-        seen = np.concatenate([points_seen_in_view(layer.nav_points, v) for v in obs.views.values()])
+        seen = nav_points_in_views(layer.nav_points, obs.views.values(), pose.position,
+                                   decision.local.max_agent_m + 0.5)
         wps = history.mark_visited(local_waypoints(seen, layer, pose, graph, hsgm_map.semantic(), decision.local))
         t3 = time.perf_counter()
         rasterize_bev(layer, hsgm_map.semantic(hsgm_map.active_floor), history.snapshot(wps, pose), pose=pose)
