@@ -26,7 +26,14 @@ from hsgm.errors import DatasetError
 from hsgm.paths import data_dir
 from hsgm.scenes.model import Scene
 
-GENERATOR_VERSION = "3"  # bump when generation changes: cached splits are then rebuilt
+GENERATOR_VERSION = "4"  # bump when generation changes: cached splits are then rebuilt
+
+
+def _version() -> str:
+    """The stamp of a generated split: this generator's version and the houses' (either rebuilds it)."""
+    from hsgm.scenes.builtin import GENERATOR_VERSION as HOUSES
+
+    return f"{GENERATOR_VERSION}+houses{HOUSES}"
 STAMP = "hsgm_generator.json"
 
 
@@ -129,7 +136,7 @@ def ensure_split(
     datasets_dir().mkdir(parents=True, exist_ok=True)
     tmp = Path(tempfile.mkdtemp(prefix=".tmp-", dir=datasets_dir()))
     save_dataset(dataset, tmp / split.file_name)
-    stamp = {"name": split.name, "version": GENERATOR_VERSION, "episodes": len(dataset)}
+    stamp = {"name": split.name, "version": _version(), "episodes": len(dataset)}
     (tmp / STAMP).write_text(json.dumps(stamp))
     target.parent.parent.mkdir(parents=True, exist_ok=True)
     if not force and _stamp_ok(target.parent):  # another process finished first: keep theirs
@@ -153,7 +160,7 @@ def _stamp_ok(folder: Path) -> bool:
         stamp = json.loads((folder / STAMP).read_text())
     except (OSError, ValueError):
         return False
-    return bool(stamp.get("version") == GENERATOR_VERSION)
+    return bool(stamp.get("version") == _version())
 
 
 def builtin_split(name: str) -> BuiltinSplit:

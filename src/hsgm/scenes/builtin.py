@@ -14,7 +14,7 @@ from hsgm.scenes.house import generate_house
 from hsgm.scenes.io import load_scene, save_scene
 from hsgm.scenes.model import Scene
 
-GENERATOR_VERSION = 1  # bump when the generator changes its output, so caches are rebuilt
+GENERATOR_VERSION = 2  # bump when the generator changes its output, so caches are rebuilt
 BUILTIN_HOUSES: tuple[tuple[int, int], ...] = (
     (1, 2), (2, 1), (3, 1), (4, 2), (5, 1), (6, 1), (7, 2), (8, 1), (9, 2), (10, 1), (11, 1), (12, 2),
 )  # (seed, floors); 5 of 12 have two floors
