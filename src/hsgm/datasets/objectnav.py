@@ -13,7 +13,7 @@ from collections.abc import Mapping
 from typing import Any
 
 from hsgm.datasets.dataset import ObjectGoal, ViewPoint, goals_key
-from hsgm.datasets.r2r import read_start, write_start
+from hsgm.datasets.r2r import read_start, record_head, write_start
 from hsgm.datasets.validate import (
     Where,
     check_scene_id,
@@ -133,11 +133,7 @@ def parse_episode(record: object, file: str, goals_by_category: Mapping[str, tup
 def write_episode(episode: Episode) -> dict[str, Any]:
     """`Episode` -> an ObjectNav record (goals stay in `goals_by_category`)."""
     extra = episode.extra
-    out: dict[str, Any] = {k: v for k, v in extra.items() if k not in MODELLED and not k.startswith("_")}
-    eid: int | str = episode.episode_id
-    if extra.get("_episode_id_type", "str") == "int" and episode.episode_id.lstrip("-").isdigit():
-        eid = int(episode.episode_id)
-    out["episode_id"] = eid
+    out = record_head(episode, MODELLED, default_id_type="str")
     out["scene_id"] = episode.scene_id
     out.update(write_start(episode))
     info = dict(extra.get("info", {}))

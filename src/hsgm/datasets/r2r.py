@@ -63,6 +63,17 @@ def read_start(record: Mapping[str, Any], where: Where) -> tuple[np.ndarray, flo
     return habitat_to_internal(pos), habitat_quaternion_to_yaw(quat), quat.tolist()
 
 
+def record_head(episode: Episode, modelled: frozenset[str], default_id_type: str) -> dict[str, Any]:
+    """A record's unmodelled fields kept from reading, then `episode_id` as the file had it (int or str)."""
+    extra = episode.extra
+    out: dict[str, Any] = {k: v for k, v in extra.items() if k not in modelled and not k.startswith("_")}
+    eid: int | str = episode.episode_id
+    if extra.get("_episode_id_type", default_id_type) == "int" and episode.episode_id.lstrip("-").isdigit():
+        eid = int(episode.episode_id)
+    out["episode_id"] = eid
+    return out
+
+
 def write_start(episode: Episode) -> dict[str, Any]:
     """Start position and rotation in habitat's frame; the file's quaternion if unchanged."""
     raw = episode.extra.get("start_rotation")
@@ -170,11 +181,7 @@ def parse_episode(record: object, where_file: str) -> Episode:
 def write_episode(episode: Episode) -> dict[str, Any]:
     """`Episode` -> an R2R-CE / RxR-CE record (habitat frame; int ids where the format has them)."""
     extra = episode.extra
-    out: dict[str, Any] = {k: v for k, v in extra.items() if k not in MODELLED and not k.startswith("_")}
-    eid: int | str = episode.episode_id
-    if extra.get("_episode_id_type", "int") == "int" and episode.episode_id.lstrip("-").isdigit():
-        eid = int(episode.episode_id)
-    out["episode_id"] = eid
+    out = record_head(episode, MODELLED, default_id_type="int")
     if episode.trajectory_id is not None:
         out["trajectory_id"] = int(episode.trajectory_id)
     out["scene_id"] = episode.scene_id
