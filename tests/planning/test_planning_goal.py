@@ -5,10 +5,11 @@ from __future__ import annotations
 import numpy as np
 from planning_builders import instance, make_context, waypoints
 
-from hsgm.mapping.layers import GeometricLayer, SemanticLayer
+from hsgm.mapping.layers import GeometricLayer
 from hsgm.planning import STOP, HeuristicPlanner, PlannerAction, decompose
-from hsgm.planning.frontier import frontier_cells, frontier_scores
-from hsgm.planning.goal import final_goal, ground_final
+from hsgm.planning.chain import chain_links, match_chain
+from hsgm.planning.frontier import frontier_cells, frontier_map, frontier_scores
+from hsgm.planning.goal import final_goal
 from hsgm.planning.grounding import colour_matches
 
 WP = PlannerAction.to_waypoint
@@ -18,7 +19,7 @@ RED, WHITE = (176, 48, 44), (235, 235, 235)
 def test_final_goal_is_the_last_landmark() -> None:
     goal = final_goal(tuple(decompose("Pass the sofa, turn left and stop beside the fridge.")))
     assert goal is not None and goal.directive.landmark == "appliances"
-    assert goal.earlier_until == -1 and goal.stairs_until == -1
+    assert goal.stairs_until == -1
 
 
 def test_no_final_goal_for_rooms_doors_or_nothing() -> None:
@@ -26,28 +27,14 @@ def test_no_final_goal_for_rooms_doors_or_nothing() -> None:
         assert final_goal(tuple(decompose(text))) is None, text
 
 
-def test_earlier_mention_and_stairs_delay_the_goal() -> None:
+def test_stairs_put_the_goal_on_another_floor() -> None:
     subs = tuple(decompose("Pass the green plant. Go up the stairs. Stop next to the green plant."))
     goal = final_goal(subs)
-    assert goal is not None and goal.earlier_until == 0 and goal.stairs_until == 1
-    plants = SemanticLayer((instance(1, "plant", (2, 0), color=(40, 150, 40)),))
-    here = np.zeros(3)
-    assert ground_final(goal, plants, here, 0, subtask_index=1) is None  # stairs still ahead
-    assert ground_final(goal, plants, here, 0, subtask_index=2) is not None
-    # the plant met at the earlier mention (the first subtask ended beside it) is not the goal
-    assert ground_final(goal, plants, here, 0, 2, exclude_near=(np.array([2.5, 0.0, 0.0]),)) is None
-
-
-def test_ground_final_needs_the_named_colour_and_this_floor() -> None:
-    goal = final_goal(tuple(decompose("Stop by the white cabinet.")))
-    assert goal is not None
-    layer = SemanticLayer((
-        instance(1, "cabinet", (1, 0), color=RED),
-        instance(2, "cabinet", (4, 0), color=WHITE, floor=1),
-        instance(3, "cabinet", (6, 0), color=WHITE),
-    ))  # fmt: skip
-    inst = ground_final(goal, layer, np.zeros(3), 0, 0)
-    assert inst is not None and inst.id == 3
+    assert goal is not None and goal.stairs_until == 1
+    green = (40, 150, 40)
+    plants = (instance(1, "plant", (2, 0), color=green), instance(2, "plant", (3, 0), color=green, floor=1))
+    match = match_chain(chain_links(subs, goal.directive), plants, np.zeros(3), 0)
+    assert match is not None and [i.id for i in match.instances if i is not None] == [1, 2]
 
 
 def test_seen_final_landmark_is_headed_for_from_the_first_subtask() -> None:
@@ -57,12 +44,22 @@ def test_seen_final_landmark_is_headed_for_from_the_first_subtask() -> None:
     assert not ctx.is_final_subtask
     assert HeuristicPlanner().decide(ctx).action == WP(3)
     plain = make_context(text.replace("silver ", ""), points=[(2, 0), (0, 2), (-2, 0)], objects=fridge)
-    assert "final landmark" not in HeuristicPlanner().decide(plain).thought  # too early for a plain "fridge"
+    assert HeuristicPlanner().decide(plain).action == WP(3)  # the only fridge: the chain needs no colour
     late = make_context(text.replace("silver ", ""), subtask_index=2, points=[(2, 0), (0, 2), (-2, 0)], objects=fridge)
     assert HeuristicPlanner().decide(late).action == WP(3)
     walked = np.array([[0.0, 0.0, 0.0], [-3.0, 0.0, 0.0]])
     close = make_context(text, pose=(-3.0, 0.0, np.pi), points=[(-1, 0)], objects=fridge, trajectory=walked)
     assert HeuristicPlanner().decide(close).action == STOP  # 0.7 m from its box: stop every subtask
+
+
+def test_a_repeated_category_is_grounded_in_the_instructions_order() -> None:
+    text = "Walk past the cabinet. Then pass the green plant. Stop near the cabinet."
+    objs = [instance(1, "cabinet", (-3.5, 0.0)), instance(2, "cabinet", (4.0, 0.0)),
+            instance(3, "plant", (2.5, 0.0), color=(40, 150, 40))]  # fmt: skip
+    start = np.array([[-6.0, 0.0, 0.0], [0.0, 0.0, 0.0]])  # came past cabinet 1, the plant lies ahead
+    ctx = make_context(text, subtask_index=1, points=[(-2, 0), (2, 0)], objects=objs, trajectory=start)
+    decision = HeuristicPlanner().decide(ctx)
+    assert decision.action == WP(2) and "cabinet #2" in decision.thought
 
 
 def test_an_instance_beside_the_start_is_not_the_goal() -> None:
@@ -125,3 +122,34 @@ def test_after_the_stairs_the_goal_is_not_on_the_start_floor() -> None:
     above = make_context(text, subtask_index=1, points=[(2, 0), (-2, 0)], objects=upstairs, floor_index=1,
                          episode_id="up")
     assert planner.decide(above).action == WP(2)
+
+
+def _two_rooms() -> GeometricLayer:
+    """Two 3 x 2 m rooms side by side (x < 0 and x > 0.2), a wall at x = 0.1 with a door at y in [1.5, 2)."""
+    xs, ys = np.meshgrid(np.arange(-3.0, 3.2, 0.1) + 0.05, np.arange(0.0, 2.0, 0.1) + 0.05)
+    wall_x = (xs > 0.0) & (xs < 0.2)
+    door = wall_x & (ys > 1.5)
+    nav_mask = ~wall_x | door
+    nav = np.c_[xs[nav_mask], ys[nav_mask], np.zeros(int(nav_mask.sum()))]
+    wall = np.c_[xs[wall_x & ~door], ys[wall_x & ~door], np.ones(int((wall_x & ~door).sum()))]
+    bx = np.arange(-3.1, 3.3, 0.1)
+    border = np.concatenate([np.c_[bx, np.full_like(bx, -0.05)], np.c_[bx, np.full_like(bx, 2.05)],
+                             np.c_[np.full(21, -3.05), np.linspace(0, 2, 21)],
+                             np.c_[np.full(21, 3.25), np.linspace(0, 2, 21)]])  # fmt: skip
+    obstacles = np.vstack([wall, np.c_[border, np.ones(len(border))]])
+    return GeometricLayer(0.1, 0, 0.0, nav_points=nav, obstacle_points=obstacles)
+
+
+def test_walking_distance_goes_through_the_door_not_the_wall() -> None:
+    fm = frontier_map(_two_rooms())
+    assert fm is not None and not fm.frontier.any()  # closed rooms: nothing left to explore
+    field = fm.walk_to_box(np.array([2.0, 0.25, 0.4]), np.array([0.5, 0.5, 0.8]), reach_m=0.5)
+    assert field is not None
+    here, through_door = fm.lookup(field, np.array([[-0.5, 0.25, 0.0], [-0.5, 1.75, 0.0]]))
+    assert through_door < here  # nearer the door beats nearer the object across the wall
+    assert 3.0 <= here <= 4.5  # up 1.5 m to the door, across, down to the box: ~3.5 m, not 1.75 m
+    agent = HeuristicPlanner()
+    sofa = [instance(7, "sofa", (2.0, 0.25), size=0.5)]
+    ctx = make_context("Stop next to the sofa.", pose=(-0.5, 0.25, 0.0), points=[(-0.3, 0.3), (-0.5, 1.75)],
+                       objects=sofa, geometric=_two_rooms(), trajectory=np.array([[-9.0, 0.0, 0.0]]))
+    assert agent.decide(ctx).action == WP(2)  # the waypoint by the door, not the one against the wall

@@ -14,6 +14,8 @@ from hsgm.planning import LEFT, RIGHT, STOP, DecisionContext, HeuristicPlanner, 
 Ctx = Callable[..., DecisionContext]
 WP = PlannerAction.to_waypoint
 AHEAD_LEFT_RIGHT_BACK = [(2.0, 0.0), (0.0, 2.0), (0.0, -2.0), (-2.0, 0.0)]
+# the episode began 8 m behind the agent: goals lie >= 5 m from the start, and objects there are not the goal
+FAR_START = np.array([[-8.0, 0.0, 0.0], [0.0, 0.0, 0.0]])
 
 
 @pytest.fixture
@@ -40,8 +42,11 @@ def test_colour_picks_the_matching_instance(make_ctx: Ctx) -> None:
 
 
 def test_stop_near_the_final_landmark(make_ctx: Ctx) -> None:
-    ctx = make_ctx("stop at the fridge", points=AHEAD_LEFT_RIGHT_BACK, objects=[instance(3, "appliances", (0.8, 0.0))])
+    fridge = [instance(3, "appliances", (0.8, 0.0))]
+    ctx = make_ctx("stop at the fridge", points=AHEAD_LEFT_RIGHT_BACK, objects=fridge, trajectory=FAR_START)
     assert HeuristicPlanner().decide(ctx).action == STOP
+    at_start = make_ctx("stop at the fridge", points=AHEAD_LEFT_RIGHT_BACK, objects=fridge)
+    assert HeuristicPlanner().decide(at_start).action != STOP  # beside the start: not the goal
 
 
 def test_far_final_landmark_is_approached_not_stopped_at(make_ctx: Ctx) -> None:
@@ -160,7 +165,7 @@ def test_backtrack_restarts_the_subtask_progress(make_ctx: Ctx) -> None:
 
 def test_the_instructions_last_landmark_is_approached_closely(make_ctx: Ctx) -> None:
     plant = [instance(1, "plant", (1.5, 0.0))]  # box 1.2 m away: "reached" for a mid-route landmark
-    last = make_ctx("Walk to the plant and stop.", points=[(1.0, 0.0), (0.0, 2.0)], objects=plant)
+    last = make_ctx("Walk to the plant and stop.", points=[(1.0, 0.0), (0.0, 2.0)], objects=plant, trajectory=FAR_START)
     assert HeuristicPlanner().decide(last).action == WP(1)
     mid = make_ctx("Walk to the plant and turn left into the kitchen.", points=[(1.0, 0.0)], objects=plant)
     assert HeuristicPlanner().decide(mid).action == STOP  # subtask 1 done, the kitchen comes next
@@ -187,6 +192,7 @@ def test_final_door_stop_and_bounded_search_for_an_unseen_landmark(make_ctx: Ctx
     door = make_ctx("Wait just past the door.", points=AHEAD_LEFT_RIGHT_BACK)
     assert HeuristicPlanner().decide(door).action == STOP  # doorways are rarely mapped objects
     planner = HeuristicPlanner()
-    fridge = make_ctx("Stop at the fridge.", points=AHEAD_LEFT_RIGHT_BACK, episode_id="search")
-    actions = [planner.decide(fridge).action for _ in range(11)]
-    assert all(a != STOP for a in actions[:10]) and actions[10] == STOP
+    searching = [make_ctx("Stop at the fridge.", points=AHEAD_LEFT_RIGHT_BACK, episode_id="search", step=step)
+                 for step in (0, 100, 300, 419, 420)]  # fmt: skip
+    actions = [planner.decide(ctx).action for ctx in searching]
+    assert all(a != STOP for a in actions[:4]) and actions[4] == STOP  # searched until step 420

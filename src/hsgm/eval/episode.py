@@ -145,7 +145,10 @@ def _build_agent(scene_loaded: LoadedScene, settings: EpisodeSettings) -> HSGMAg
     segmenter = make_segmenter(settings.segmenter, **seg_kwargs)
     vlm = replace(settings.vlm, cot=settings.agent.cot)
     planner = make_planner(settings.planner, settings=vlm)
-    return HSGMAgent(settings.agent, planner, segmenter)
+    config = settings.agent
+    if settings.planner == "oracle":  # one subtask, no language: its step budget means nothing, never backtrack
+        config = replace(config, tracker=replace(config.tracker, retries=0))
+    return HSGMAgent(config, planner, segmenter)
 
 
 def _run(episode: Episode, dataset: Dataset, settings: EpisodeSettings, loaded: LoadedScene,

@@ -2,13 +2,19 @@
 
 A frontier cell is a known navigable cell of a coarse 2D grid with an unknown 4-neighbour
 (neither navigable nor obstacle): walking there reveals new space. Walls never make
-frontiers, since the cells next to them are known obstacles.
+frontiers, since the cells next to them are known obstacles. The walking distance to the
+nearest frontier (over navigable cells, so never through a wall) ranks where to explore.
 """
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 import numpy.typing as npt
+from scipy import ndimage
+from scipy.sparse import csr_matrix
+from scipy.sparse.csgraph import dijkstra
 
 from hsgm.mapping.layers import GeometricLayer
 from hsgm.types import FloatArray
@@ -23,24 +29,98 @@ def _cells(points: FloatArray, cell_m: float) -> npt.NDArray[np.int64]:
     return np.floor(xy / cell_m).astype(np.int64)
 
 
-def frontier_cells(layer: GeometricLayer, cell_m: float = 0.25) -> FloatArray:
-    """(F, 2) xy centres (m) of the frontier cells of `layer` on a `cell_m` grid."""
+@dataclass(frozen=True)
+class FrontierMap:
+    """A coarse 2D grid of one floor: navigable cells, frontier cells, and each navigable
+    cell's walking distance (m, over navigable cells) to the nearest frontier cell."""
+
+    origin: npt.NDArray[np.int64]  # (2,) cell index of grid entry [0, 0]
+    cell_m: float
+    navigable: npt.NDArray[np.bool_]  # (W, H)
+    frontier: npt.NDArray[np.bool_]  # (W, H)
+    distance: FloatArray  # (W, H), inf where not navigable or cut off from every frontier
+
+    @property
+    def cells(self) -> FloatArray:
+        """(F, 2) xy centres (m) of the frontier cells."""
+        return np.asarray((np.argwhere(self.frontier) + self.origin + 0.5) * self.cell_m, dtype=np.float64)
+
+    def distances(self, positions: FloatArray) -> FloatArray:
+        """(K,) walking distance (m) from each position's cell to the nearest frontier (inf: none)."""
+        return self.lookup(self.distance, positions)
+
+    def lookup(self, field: FloatArray, positions: FloatArray) -> FloatArray:
+        """(K,) values of a (W, H) grid field at the cells of (K, 3) positions (inf outside)."""
+        pos = np.asarray(positions, dtype=np.float64).reshape(-1, 3)
+        ij = np.floor(pos[:, :2] / self.cell_m).astype(np.int64) - self.origin
+        inside = np.all((ij >= 0) & (ij < np.array(field.shape)), axis=1)
+        out = np.full(len(pos), np.inf)
+        out[inside] = field[ij[inside, 0], ij[inside, 1]]
+        return out
+
+    def walk_to_box(self, center: FloatArray, extent: FloatArray, reach_m: float) -> FloatArray | None:
+        """(W, H) walking distance (m) to the navigable cells within `reach_m` of an axis-aligned
+        box (xy of `center`, `extent`); None when no known navigable cell is that close."""
+        ij = np.argwhere(self.navigable)
+        xy = (ij + self.origin + 0.5) * self.cell_m
+        gap = np.maximum(np.abs(xy - np.asarray(center)[:2]) - 0.5 * np.asarray(extent)[:2], 0.0)
+        near = np.zeros_like(self.navigable)
+        close = np.linalg.norm(gap, axis=1) <= reach_m
+        if not np.any(close):
+            return None
+        near[ij[close, 0], ij[close, 1]] = True
+        return _walking_distance(self.navigable, near, self.cell_m)
+
+
+def frontier_map(layer: GeometricLayer, cell_m: float = 0.25) -> FrontierMap | None:
+    """The frontier grid of `layer` on a `cell_m` grid; None when nothing is navigable yet.
+
+    One-cell holes in the (strided) navigable set are closed, never across obstacle cells.
+    """
     nav = _cells(layer.nav_points, cell_m)
     if len(nav) == 0:
-        return np.zeros((0, 2))
+        return None
     obs = _cells(layer.obstacle_points, cell_m)
     lo = nav.min(axis=0) - 1
     shape = tuple(nav.max(axis=0) - lo + 2)
     nav_g = np.zeros(shape, dtype=bool)
     nav_g[nav[:, 0] - lo[0], nav[:, 1] - lo[1]] = True
-    known = nav_g.copy()
+    obs_g = np.zeros(shape, dtype=bool)
     o = obs - lo
     inside = np.all((o >= 0) & (o < np.array(shape)), axis=1)
-    known[o[inside, 0], o[inside, 1]] = True
+    obs_g[o[inside, 0], o[inside, 1]] = True
+    nav_g = ndimage.binary_closing(nav_g, border_value=0) & ~obs_g
+    known = nav_g | obs_g
     unknown_next = np.zeros(shape, dtype=bool)  # the grid's border stays known-free of nav cells
     unknown_next[1:-1, 1:-1] = ~(known[2:, 1:-1] & known[:-2, 1:-1] & known[1:-1, 2:] & known[1:-1, :-2])
-    front = np.argwhere(nav_g & unknown_next) + lo
-    return np.asarray((front + 0.5) * cell_m, dtype=np.float64)
+    front = nav_g & unknown_next
+    return FrontierMap(lo, cell_m, nav_g, front, _walking_distance(nav_g, front, cell_m))
+
+
+def _walking_distance(nav: npt.NDArray[np.bool_], sources: npt.NDArray[np.bool_], cell_m: float) -> FloatArray:
+    """(W, H) shortest 4-connected path length (m) over `nav` cells to the nearest `sources` cell."""
+    index = np.full(nav.shape, -1, dtype=np.int64)
+    n = int(nav.sum())
+    index[nav] = np.arange(n)
+    rows, cols = [], []
+    for a, b in ((index[:-1, :], index[1:, :]), (index[:, :-1], index[:, 1:])):
+        both = (a >= 0) & (b >= 0)
+        rows.append(a[both])
+        cols.append(b[both])
+    r, c = np.concatenate(rows), np.concatenate(cols)
+    graph = csr_matrix((np.full(len(r), cell_m), (r, c)), shape=(n, n))
+    out = np.full(nav.shape, np.inf)
+    src = index[sources & nav]
+    if n == 0 or len(src) == 0:
+        return out
+    out[nav] = dijkstra(graph, directed=False, indices=src, min_only=True)
+    return out
+
+
+def frontier_cells(layer: GeometricLayer, cell_m: float = 0.25) -> FloatArray:
+    """(F, 2) xy centres (m) of the frontier cells of `layer` on a `cell_m` grid."""
+    fm = frontier_map(layer, cell_m)
+    return np.zeros((0, 2)) if fm is None else fm.cells
 
 
 def frontier_scores(frontier: FloatArray, positions: FloatArray, radius_m: float = 2.5, full: int = 8) -> FloatArray:

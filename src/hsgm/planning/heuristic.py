@@ -20,7 +20,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from hsgm.errors import PlannerError
-from hsgm.mapping.layers import SemanticInstance, SemanticLayer
+from hsgm.mapping.layers import SemanticInstance
+from hsgm.planning.chain import chain_links, match_chain
 from hsgm.planning.context import (
     AROUND,
     LEFT,
@@ -32,12 +33,12 @@ from hsgm.planning.context import (
 )
 from hsgm.planning.decompose import decompose
 from hsgm.planning.floors import stair_distances, stairs_direction
-from hsgm.planning.frontier import frontier_cells, frontier_scores
-from hsgm.planning.goal import FinalGoal, final_goal, ground_final
+from hsgm.planning.frontier import FrontierMap, frontier_map, frontier_scores
+from hsgm.planning.goal import FinalGoal, final_goal
 from hsgm.planning.grounding import box_distance, box_distances, ground
 from hsgm.planning.parse import ground_word, looks_english
 from hsgm.planning.subtasks import STOP_KINDS, TURN_KINDS, Directive, DirectiveKind, Subtask
-from hsgm.scenes.categories import COLOR_NAMES, STRUCTURE
+from hsgm.scenes.categories import STRUCTURE
 from hsgm.types import FloatArray
 
 K = DirectiveKind
@@ -62,10 +63,13 @@ class HeuristicConfig:
     max_decisions_per_subtask: int = 4  # a non-final subtask is closed (STOP) after this many
     subtask_step_budget: int = 50  # a non-final subtask is closed after this many agent steps (before backtracking)
     max_ungrounded_decisions: int = 2  # an unseen intermediate landmark / room is dropped after this many
-    final_search_decisions: int = 10  # an unseen final landmark is searched for this many decisions, then STOP
-    final_from_fraction: float = 0.5  # an uncoloured final landmark counts from this fraction of the subtasks on
+    final_search_steps: int = 420  # an unseen final landmark is searched for until this episode step, then STOP
+    late_commit_steps: int = 120  # this many steps before the search ends, any chain reaching the goal will do
+    goal_patience: int = 3  # decisions without getting closer to the goal before settling (STOP)
     final_stop_m: float = 1.0  # STOP this close to the box of the instruction's final landmark
     final_settle_m: float = 2.0  # ...or this close when no waypoint gets closer (success radius: 3 m)
+    final_give_up_m: float = 2.0  # ...or this close after `goal_patience` decisions without progress
+    skip_cost_m: float = 6.0  # the chain's cost (m) of leaving one landmark unassigned
     start_exclude_m: float = 2.5  # an instance this close to the episode start is not the goal (goals lie >= 5 m away)
     objectnav_stop_m: float = 0.7  # ObjectNav: STOP this close to the target's box
     objectnav_settle_m: float = 0.8  # ...or this close when no waypoint gets closer (view points: <= 1 m)
@@ -75,6 +79,7 @@ class HeuristicConfig:
     w_unvisited: float = 0.5  # bonus of an unvisited waypoint
     w_distance: float = 0.3  # weight of the step length (capped at 3 m)
     w_frontier: float = 1.0  # weight of the frontier cells (unexplored space) near a waypoint
+    w_frontier_path: float = 0.5  # exploring: penalty per metre of walk from a waypoint to the nearest frontier
 
 
 @dataclass
@@ -105,7 +110,9 @@ class HeuristicPlanner:
         self._start: FloatArray = np.zeros(3)  # where the episode began
         self._start_floor = 0  # the active floor index at the episode's first decision
         self._frontier: FloatArray = np.zeros((0, 2))
+        self._frontier_map: FrontierMap | None = None
         self._floor_decisions: dict[tuple[object, ...], int] = {}  # ObjectNav: decisions per (episode, floor)
+        self._goal_best: tuple[int, float, int] = (-1, np.inf, 0)  # goal id, closest distance (m), stalled decisions
 
     def decompose(self, instruction: str) -> list[Subtask]:
         self._progress = None
@@ -118,7 +125,8 @@ class HeuristicPlanner:
                 f"episode {ctx.episode_id}: the heuristic planner handles English only "
                 f"(language {ctx.language!r}); use --planner vlm for this episode"
             )
-        self._frontier = frontier_cells(ctx.geometric) if ctx.geometric is not None else np.zeros((0, 2))
+        self._frontier_map = frontier_map(ctx.geometric) if ctx.geometric is not None else None
+        self._frontier = np.zeros((0, 2)) if self._frontier_map is None else self._frontier_map.cells
         if ctx.task == "objectnav":
             action, thought = self._objectnav(ctx)
         else:
@@ -150,41 +158,61 @@ class HeuristicPlanner:
             first = ctx.subtask_start if ctx.subtask_index == 0 and ctx.subtask_start is not None else None
             start = first if first is not None else (traj[0] if len(traj) else ctx.pose.position)
             self._episode, self._ends = episode, {}
+            self._goal_best = (-1, np.inf, 0)
             self._start = np.asarray(start, dtype=np.float64).copy()
             self._start_floor = ctx.floor_index
         if ctx.subtask_index > 0 and ctx.subtask_start is not None:
             self._ends[ctx.subtask_index - 1] = np.asarray(ctx.subtask_start, dtype=np.float64).copy()
 
     def _final_instance(self, ctx: DecisionContext) -> tuple[FinalGoal, SemanticInstance] | None:
-        """The instruction's final landmark when an instance that may stand for it is mapped."""
+        """The instruction's final landmark, once the chain of its landmarks is grounded (`chain.py`).
+
+        The best chain must assign every landmark, except those of subtasks the directives
+        have already left behind (not seen there: missed, or named loosely) whose category
+        differs from the goal's; late in the episode the best chain is taken as it is.
+        """
         goal = final_goal(ctx.subtasks or (ctx.subtask,))
         if goal is None:
             return None
-        coloured = goal.directive.qualifier in COLOR_NAMES
-        if not coloured and ctx.subtask_index < self.config.final_from_fraction * (ctx.subtask_count - 1):
-            return None  # a plain "table" / "picture" seen early is rarely the one meant
         if goal.stairs_until >= 0 and ctx.floor_index == self._start_floor:
             return None  # the instruction takes the stairs: the goal is not on the start floor
-        exclude = tuple(e for k, e in self._ends.items() if k <= goal.earlier_until)
-        far = tuple(
-            i
-            for i in ctx.semantic.instances
-            if box_distance(self._start, i) >= self.config.start_exclude_m and self._on_this_floor(ctx, i)
+        links = chain_links(ctx.subtasks or (ctx.subtask,), goal.directive)
+        instances = ctx.semantic.instances
+        not_goal = frozenset(
+            i.id
+            for i in instances
+            if box_distance(self._start, i) < self.config.start_exclude_m or not self._on_this_floor(ctx, i)
         )
-        semantic = SemanticLayer(far)
-        inst = ground_final(goal, semantic, ctx.pose.position, ctx.floor_index, ctx.subtask_index, exclude)
-        return None if inst is None else (goal, inst)
+        match = match_chain(links, instances, self._start, self._start_floor, self.config.skip_cost_m, not_goal)
+        if match is None or match.final is None:
+            return None
+        late = ctx.step >= self.config.final_search_steps - self.config.late_commit_steps
+        blocking = [
+            link
+            for link, inst in zip(links, match.instances, strict=True)
+            if inst is None and (link.subtask_index >= ctx.subtask_index or link.category == links[-1].category)
+        ]
+        if blocking and not late:
+            return None  # a landmark still ahead is unseen, or the goal may be the one an unseen mention meant
+        return goal, match.final
 
     def _head_for_goal(self, ctx: DecisionContext, inst: SemanticInstance) -> tuple[PlannerAction, str]:
-        """Go to the waypoint nearest the final landmark; STOP (every subtask left) once close."""
+        """Go to the waypoint nearest the final landmark; STOP (every subtask left) once close,
+        or once `goal_patience` decisions brought it no closer."""
         cfg = self.config
         here = box_distance(ctx.pose.position, inst)
         where = f"final landmark {inst.label} #{inst.id} at {here:.1f} m"
         if here <= cfg.final_stop_m:
             return STOP, f"{where}: stopping"
+        if self._stalled(inst, here) and here <= cfg.final_give_up_m:
+            return STOP, f"{where}: no closer for {cfg.goal_patience} decisions, stopping"
         pos = ctx.waypoint_positions()
         if len(pos) == 0:
             return (STOP if here <= cfg.final_settle_m else LEFT), f"{where}, no waypoints"
+        walk = self._closer_by_walking(ctx, inst)
+        if walk is not None:
+            k = ctx.waypoints[walk[0]].id
+            return PlannerAction.to_waypoint(k), f"{where}; waypoint {k} is {walk[1]:.1f} m walk from it"
         dist = box_distances(pos, inst)
         i = int(np.argmin(dist - 0.05 * self._novelty(ctx, pos)))
         if dist[i] > here - cfg.improve_m:
@@ -195,6 +223,31 @@ class HeuristicPlanner:
         k = ctx.waypoints[i].id
         return PlannerAction.to_waypoint(k), f"{where}; waypoint {k} is {dist[i]:.1f} m from it"
 
+    def _closer_by_walking(self, ctx: DecisionContext, inst: SemanticInstance) -> tuple[int, float] | None:
+        """(index, walk in m) of the waypoint with the shortest walk (over the mapped floor) to
+        within reach of `inst`, when that walk is shorter than the agent's own; else None."""
+        fm = self._frontier_map
+        if fm is None or not ctx.waypoints:
+            return None
+        field = fm.walk_to_box(inst.center, inst.extent, self.config.final_stop_m)
+        if field is None:
+            return None
+        here = fm.lookup(field, ctx.pose.position)[0]
+        walk = fm.lookup(field, ctx.waypoint_positions())
+        if not np.isfinite(here) or not np.any(np.isfinite(walk)):
+            return None
+        i = int(np.argmin(walk))
+        return (i, float(walk[i])) if walk[i] < here - self.config.improve_m else None
+
+    def _stalled(self, inst: SemanticInstance, here: float) -> bool:
+        """Count decisions that got no closer to `inst` (by `improve_m`); True past `goal_patience`."""
+        gid, best, stalled = self._goal_best
+        if gid != inst.id or here < best - self.config.improve_m:
+            self._goal_best = (inst.id, min(here, best) if gid == inst.id else here, 0)
+            return False
+        self._goal_best = (gid, best, stalled + 1)
+        return stalled + 1 >= self.config.goal_patience
+
     def _vln(self, ctx: DecisionContext) -> tuple[PlannerAction, str]:
         self._remember_ends(ctx)
         final = self._final_instance(ctx)
@@ -204,7 +257,7 @@ class HeuristicPlanner:
         p.decisions += 1
         directives = ctx.subtask.directives
         too_long = p.decisions > self.config.max_decisions_per_subtask or ctx.subtask_steps >= self.config.subtask_step_budget
-        if not ctx.is_final_subtask and too_long:
+        if not self._is_last_leg(ctx) and too_long:
             return STOP, f"subtask {ctx.subtask_index + 1} took too long: closing it"
         for _ in range(len(directives) + 1):
             while p.directive < len(directives) and self._done(ctx, p, directives[p.directive]):
@@ -225,7 +278,22 @@ class HeuristicPlanner:
         p.start, p.start_floor = ctx.pose.position.copy(), ctx.floor_index
         p.turned, p.reached, p.directive_decisions = False, False, 0
 
+    @staticmethod
+    def _is_last_leg(ctx: DecisionContext) -> bool:
+        """No later subtask names a landmark or a room ("That's where you stop" adds nothing):
+        the in-progress subtask is the last that can be searched for, never closed early."""
+        return all(d.target is None for sub in ctx.subtasks[ctx.subtask_index + 1 :] for d in sub.directives)
+
+    @staticmethod
+    def _is_goal(ctx: DecisionContext, d: Directive) -> bool:
+        """`d` names the instruction's final landmark (which only the chain grounds)."""
+        goal = final_goal(ctx.subtasks or (ctx.subtask,))
+        return goal is not None and goal.directive is d
+
     def _target(self, ctx: DecisionContext, d: Directive) -> SemanticInstance | None:
+        """The instance `d` points at; never for the final landmark (see `_is_goal`)."""
+        if self._is_goal(ctx, d):
+            return None
         landmark = d.landmark
         if d.kind in (K.GO_UP_STAIRS, K.GO_DOWN_STAIRS):
             landmark = "stairs"
@@ -241,22 +309,24 @@ class HeuristicPlanner:
             return ctx.floor_index != p.start_floor or abs(dz) >= cfg.floor_change_m
         if d.target is None:
             return d.kind in STOP_KINDS or moved >= cfg.straight_distance_m or p.turned
+        if self._is_goal(ctx, d):
+            return ctx.step >= cfg.final_search_steps  # the chain commits to the goal; until then search
         inst = self._target(ctx, d)
         if inst is None:
             if d.kind in STOP_KINDS and (d.landmark is None or d.landmark in STRUCTURE):
                 return True  # "wait inside the landing", "wait just past the door": the directives led here
-            if d.kind in STOP_KINDS and p.directive_decisions >= cfg.final_search_decisions:
+            if d.kind in STOP_KINDS and ctx.step >= cfg.final_search_steps:
                 return True  # the final landmark stays unseen: stop rather than run out of steps
             if d.kind not in STOP_KINDS and self._upcoming_in_sight(ctx, p):
                 return True
-            gave_up = p.directive_decisions >= cfg.max_ungrounded_decisions and not ctx.is_final_subtask
+            gave_up = p.directive_decisions >= cfg.max_ungrounded_decisions and not self._is_last_leg(ctx)
             if d.kind in (K.EXIT_ROOM, K.GO_STRAIGHT) or (d.kind is K.ENTER_ROOM and d.landmark is None):
                 return moved >= cfg.straight_distance_m or gave_up
-            return gave_up or (not ctx.is_final_subtask and moved >= cfg.give_up_distance_m)
+            return gave_up or (not self._is_last_leg(ctx) and moved >= cfg.give_up_distance_m)
         dist = box_distance(ctx.pose.position, inst)
         if d.kind is K.EXIT_ROOM:
             out = moved >= cfg.straight_distance_m and dist > cfg.room_distance_m
-            return out or (p.directive_decisions >= cfg.max_ungrounded_decisions and not ctx.is_final_subtask)
+            return out or (p.directive_decisions >= cfg.max_ungrounded_decisions and not self._is_last_leg(ctx))
         if d.kind in STOP_KINDS and d.landmark is None:
             return dist <= cfg.room_distance_m or p.reached
         if d.kind in STOP_KINDS or self._is_last_target(ctx, p):
@@ -382,6 +452,10 @@ class HeuristicPlanner:
         pos = ctx.waypoint_positions()
         if len(pos) == 0:
             return LEFT, f"{category} at {here:.1f} m but no waypoints: turning"
+        walk = self._closer_by_walking(ctx, inst)
+        if walk is not None:
+            k = ctx.waypoints[walk[0]].id
+            return PlannerAction.to_waypoint(k), f"{category} seen; waypoint {k} is {walk[1]:.1f} m walk from it"
         dist = box_distances(pos, inst)
         i = int(np.argmin(dist))
         if dist[i] > here - self.config.improve_m:
@@ -455,6 +529,9 @@ class HeuristicPlanner:
             turned = sum(1 for h in ctx.history[-4:] if h.action.kind is not STOP.kind and h.action.waypoint is None)
             return (AROUND if turned >= 3 else LEFT), "no waypoints: turning to look around"
         score = self._scores(ctx, bearing)
+        if self._frontier_map is not None and len(self._frontier):
+            walk = self._frontier_map.distances(ctx.waypoint_positions())
+            score -= self.config.w_frontier_path * np.minimum(walk, 20.0)
         if away_from is not None:
             score += 0.5 * np.minimum(box_distances(ctx.waypoint_positions(), away_from), 4.0)
         k = ctx.waypoints[int(np.argmax(score))].id
