@@ -61,8 +61,9 @@ def test_stop_completes_subtasks_and_the_last_needs_two(house: tuple[object, Nav
     planner = ScriptedPlanner([STOP, LEFT, STOP, STOP])
     agent = _agent(scene, planner)
     env.reset(options={"pose": Pose([2.0, 2.0, 0.0], 0.0)})
-    agent.reset(AgentTask("Walk into the kitchen and stop at the fridge."))
+    agent.reset(AgentTask("Walk into the kitchen and stop at the fridge.", max_steps=300))
     actions = _run(agent, env, 40)
+    assert [c.step for c in planner.contexts] == [0, 0, 6, 6] and planner.contexts[0].max_steps == 300
     # step 0: STOP ends subtask 1 (P1 recorded), then LEFT on subtask 2 queues 6 x 15 deg turns
     assert agent.records[0].decisions[0].subtask_index == 0 and agent.records[0].decisions[1].subtask_index == 1
     assert actions[:6] == [VlnceAction.TURN_LEFT] * 6

@@ -196,3 +196,6 @@ def test_final_door_stop_and_bounded_search_for_an_unseen_landmark(make_ctx: Ctx
                  for step in (0, 100, 300, 419, 420)]  # fmt: skip
     actions = [planner.decide(ctx).action for ctx in searching]
     assert all(a != STOP for a in actions[:4]) and actions[4] == STOP  # searched until step 420
+    capped = [make_ctx("Stop at the fridge.", points=AHEAD_LEFT_RIGHT_BACK, episode_id="cap", step=step, max_steps=200)
+              for step in (167, 168)]  # fmt: skip
+    assert [planner.decide(ctx).action == STOP for ctx in capped] == [False, True]  # 0.84 of a 200-step cap

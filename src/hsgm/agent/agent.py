@@ -63,6 +63,7 @@ class AgentTask:
     reference_path: FloatArray | None = None
     goal_position: FloatArray | None = None
     goal_radius: float = 3.0
+    max_steps: int | None = None  # the episode's step cap, when the evaluator has one (planners may budget by it)
 
     @staticmethod
     def objectnav(category: str, **kwargs: object) -> AgentTask:
@@ -362,6 +363,7 @@ class HSGMAgent:
             subtask_start=self.tracker.anchor(), subtask_steps=self.tracker.steps_in_subtask,
             stop_pending=self.tracker.stop_pending, legal=legal, reference_path=task.reference_path,
             goal_position=task.goal_position, goal_radius=task.goal_radius, episode_id=task.episode_id,
+            step=len(self.records), max_steps=task.max_steps,
         )
 
 

@@ -96,7 +96,7 @@ def _token_count(episode: Episode, text: str) -> int:
 def _task(episode: Episode, goal_targets: FloatArray, settings: EpisodeSettings, loaded: LoadedScene) -> AgentTask:
     """The agent's task; the oracle also gets the reference path and the goal (it is scored against them)."""
     oracle = settings.planner == "oracle"
-    extra: dict[str, Any] = {"episode_id": episode.episode_id}
+    extra: dict[str, Any] = {"episode_id": episode.episode_id, "max_steps": settings.env.max_steps}
     if episode.object_category:
         if oracle and len(goal_targets):
             best = _objectnav_oracle_goal(loaded, episode, goal_targets)

@@ -150,7 +150,8 @@ class DecisionContext:
     goal_position: FloatArray | None = None  # oracle only: (3,)
     goal_radius: float = 3.0  # oracle only: success radius (m)
     episode_id: str | None = None
-    step: int = 0
+    step: int = 0  # agent steps taken so far in the episode
+    max_steps: int | None = None  # the episode's step cap, when known
 
     @property
     def legal_actions(self) -> tuple[PlannerAction, ...]:

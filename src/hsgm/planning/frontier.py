@@ -19,7 +19,7 @@ from scipy.sparse.csgraph import dijkstra
 from hsgm.mapping.layers import GeometricLayer
 from hsgm.types import FloatArray
 
-MAX_POINTS = 30000  # points per class read (a strided subset: a 0.25 m cell holds ~25 floor voxels of 5 cm)
+MAX_POINTS = 10000  # points per class read (a strided subset: a 0.25 m cell holds ~25 floor voxels of 5 cm)
 
 
 def _cells(points: FloatArray, cell_m: float) -> npt.NDArray[np.int64]:

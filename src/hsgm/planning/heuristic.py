@@ -64,7 +64,8 @@ class HeuristicConfig:
     subtask_step_budget: int = 50  # a non-final subtask is closed after this many agent steps (before backtracking)
     max_ungrounded_decisions: int = 2  # an unseen intermediate landmark / room is dropped after this many
     final_search_steps: int = 420  # an unseen final landmark is searched for until this episode step, then STOP
-    late_commit_steps: int = 120  # this many steps before the search ends, any chain reaching the goal will do
+    final_search_fraction: float = 0.84  # ...or until this fraction of the episode's step cap, when earlier
+    late_commit_fraction: float = 0.7  # past this fraction of the search, any chain reaching the goal will do
     goal_patience: int = 3  # decisions without getting closer to the goal before settling (STOP)
     final_stop_m: float = 1.0  # STOP this close to the box of the instruction's final landmark
     final_settle_m: float = 2.0  # ...or this close when no waypoint gets closer (success radius: 3 m)
@@ -186,7 +187,7 @@ class HeuristicPlanner:
         match = match_chain(links, instances, self._start, self._start_floor, self.config.skip_cost_m, not_goal)
         if match is None or match.final is None:
             return None
-        late = ctx.step >= self.config.final_search_steps - self.config.late_commit_steps
+        late = ctx.step >= self.config.late_commit_fraction * self._search_end(ctx)
         blocking = [
             link
             for link, inst in zip(links, match.instances, strict=True)
@@ -278,6 +279,13 @@ class HeuristicPlanner:
         p.start, p.start_floor = ctx.pose.position.copy(), ctx.floor_index
         p.turned, p.reached, p.directive_decisions = False, False, 0
 
+    def _search_end(self, ctx: DecisionContext) -> int:
+        """The episode step at which an unseen final landmark is given up (STOP where it stands)."""
+        cfg = self.config
+        if ctx.max_steps is None:
+            return cfg.final_search_steps
+        return min(cfg.final_search_steps, int(cfg.final_search_fraction * ctx.max_steps))
+
     @staticmethod
     def _is_last_leg(ctx: DecisionContext) -> bool:
         """No later subtask names a landmark or a room ("That's where you stop" adds nothing):
@@ -310,12 +318,12 @@ class HeuristicPlanner:
         if d.target is None:
             return d.kind in STOP_KINDS or moved >= cfg.straight_distance_m or p.turned
         if self._is_goal(ctx, d):
-            return ctx.step >= cfg.final_search_steps  # the chain commits to the goal; until then search
+            return ctx.step >= self._search_end(ctx)  # the chain commits to the goal; until then search
         inst = self._target(ctx, d)
         if inst is None:
             if d.kind in STOP_KINDS and (d.landmark is None or d.landmark in STRUCTURE):
                 return True  # "wait inside the landing", "wait just past the door": the directives led here
-            if d.kind in STOP_KINDS and ctx.step >= cfg.final_search_steps:
+            if d.kind in STOP_KINDS and ctx.step >= self._search_end(ctx):
                 return True  # the final landmark stays unseen: stop rather than run out of steps
             if d.kind not in STOP_KINDS and self._upcoming_in_sight(ctx, p):
                 return True
