@@ -181,7 +181,8 @@ class GeometricMap:
         self._tilt_ijk.append(ijk[tilt])
         np.maximum.at(g["tilt_hi"], col[tilt], k_rel[tilt])
         raised = up & (zc >= cfg.obstacle_min_m)  # a new tread-like surface may validate tilted voxels
-        return col, bool(tilt.any() or raised.any())
+        sunk = up & (zc < -cfg.floor_band_below_m)  # ... or extend a flight going down, or its landing
+        return col, bool(tilt.any() or raised.any() or sunk.any())
 
     def _update_stairs(self) -> list[int] | None:
         """Recluster stairs on the coarse grid; bounding box of columns whose stair status changed."""

@@ -7,10 +7,14 @@ but also any other crease -- are kept per voxel. `stair_cells` then turns them i
 staircases: clustering on 0.2 m cells as the authors' code does (the paper uses
 DBSCAN), plus the checks that tell a flight from furniture and wall edges: the
 tilted voxels must sit under treads, follow an inclined plane of stair-like slope,
-and the flight must start (or end) at the floor.
+and the flight must start (or end) at the floor. A confirmed flight then grows over
+its treads and onto the landing at its far end (another floor's surface), so that
+the map of the floor the agent is on leads all the way down (or up) the flight.
 """
 
 from __future__ import annotations
+
+from collections.abc import Callable
 
 import numpy as np
 import numpy.typing as npt
@@ -21,6 +25,8 @@ from hsgm.mapping.config import StairConfig
 from hsgm.types import FloatArray
 
 BoolGrid = npt.NDArray[np.bool_]
+_SQUARE = np.ones((3, 3), dtype=bool)
+_HOLE_CLOSING = 2  # growth bridges holes of unseen columns up to ~2 x this wide
 
 
 def normal_z_world(
@@ -91,13 +97,19 @@ def stair_cells(
        inliers' heights span at least `min_height_span_m` with no gap above
        `max_step_gap_m` (a sofa's seat 0.45 m above its base is no step), and at
        least `min_tread_share` of the up-facing tops of its columns lie on the
-       plane too (treads do), one of those treads within `max_riser_m` of the
+       plane too (treads do), one of its treads within `max_riser_m` of the
        floor (a flight starts or ends at the floor; a bed's mattress at 0.55 m
-       is no first step).
+       is no first step). Its treads are the on-plane tops of its cells, their
+       one-cell border, and the on-plane tops connected to those within
+       `tread_reach_m` (unseen columns bridged): looking down a flight one sees
+       treads but not risers, so the treads next to the floor hold no tilted voxel.
 
-    The staircase columns are those of the cells holding inliers, plus the columns
-    of the cluster's cells and their one-cell border whose up-facing top lies on
-    the plane (a tread deeper than a cell has tilt-free cells in its middle).
+    The staircase columns are those of the cells holding inliers, the flight's
+    treads, and its landing: the columns level (within `max_riser_m`) with its
+    far-end tread (the one farthest in height from this floor) reached from the
+    flight within `landing_reach_m`. The landing lies on another floor, metres
+    off this floor's surface, and is what lets the waypoint graph go down (or up)
+    the whole flight and off it; the floor switch then happens there.
 
     Hysteresis (`confirmed`: the previous result, same shape): a flight seen from
     a new place can miss a nosing or two (a height gap) or show a tread off the
@@ -127,18 +139,18 @@ def stair_cells(
     plane_ok = keep.copy()
     span, gap = _span_and_gap(lab[inl], tilt_ijk[inl, 2], n + 1)
     keep &= (span * voxel_size >= cfg.min_height_span_m) & (gap * voxel_size <= cfg.max_step_gap_m)
-    share, first_step = _treads(up_top, labels, block, coef, voxel_size, cfg)
-    keep &= (share >= cfg.min_tread_share) & (first_step <= cfg.max_riser_m)
+    keep &= _tread_share(up_top, labels, block, coef, voxel_size, cfg) >= cfg.min_tread_share
+    held = np.zeros(n + 1, dtype=bool)
     if confirmed is not None:
         old_cells = confirmed.reshape(ch, block, cw, block).any(axis=(1, 3))
-        keep |= (np.bincount(labels[old_cells], minlength=n + 1) > 0) & plane_ok
-    keep[0] = False
+        held = (np.bincount(labels[old_cells], minlength=n + 1) > 0) & plane_ok
+    held[0] = keep[0] = False
+    keep, win, part = _flights(up_top, tilt_ijk, labels, block, keep, held, coef, voxel_size, cfg)
     cells = np.zeros(ch * cw, dtype=bool)
     cells[cell[inl & keep[lab]]] = True
     columns = _to_columns(cells.reshape(ch, cw), block)
-    kept = np.where(keep[labels], labels, 0)
-    near_kept = np.where(kept > 0, kept, ndimage.maximum_filter(kept, size=3, mode="constant"))
-    columns |= _treads_on_plane(up_top, _to_columns(near_kept, block), keep, coef, voxel_size, cfg)
+    if win is not None:
+        columns[win] |= part
     if confirmed is not None:  # hysteresis: only a failed plane test removes a confirmed column
         columns |= confirmed & _to_columns(_not_contradicted(labels, plane_ok), block)
     return columns
@@ -149,8 +161,7 @@ def _not_contradicted(labels: npt.NDArray[np.int64], plane_ok: npt.NDArray[np.bo
     neighbours do (passing if one passes, or if none holds tilted voxels)."""
     held = labels > 0
     ok = held & plane_ok[labels]
-    square = np.ones((3, 3), bool)
-    free = ndimage.binary_dilation(ok, square) | ~ndimage.binary_dilation(held, square)
+    free = ndimage.binary_dilation(ok, _SQUARE) | ~ndimage.binary_dilation(held, _SQUARE)
     return np.where(held, ok, free)
 
 
@@ -188,24 +199,169 @@ def _to_columns(cells: np.ndarray, block: int) -> np.ndarray:
     return np.repeat(np.repeat(cells, block, axis=0), block, axis=1)
 
 
-def _treads_on_plane(
+def _flights(
     up_top: npt.NDArray[np.int16],
-    col_lab: npt.NDArray[np.int64],
+    tilt_ijk: npt.NDArray[np.int64],
+    labels: npt.NDArray[np.int64],
+    block: int,
     keep: npt.NDArray[np.bool_],
+    held: npt.NDArray[np.bool_],
     coef: FloatArray,
     voxel_size: float,
     cfg: StairConfig,
-) -> BoolGrid:
-    """Columns near a kept flight (`col_lab`: its cluster including the bridging cells) whose
-    up-facing top lies on its plane: the middle of a tread deeper than a cell has no tilted
-    voxel, yet it is part of the flight."""
-    i, j = np.nonzero((col_lab > 0) & keep[col_lab] & (up_top != NO_MAX))
-    lab = col_lab[i, j].astype(np.int64)
-    z = (up_top[i, j].astype(np.float64) + 0.5) * voxel_size
+) -> tuple[npt.NDArray[np.bool_], tuple[slice, slice] | None, BoolGrid]:
+    """The first-step test on each candidate's treads, then its treads and landing.
+
+    `keep`: clusters passing every other test; `held`: clusters kept by hysteresis.
+    Returns the final keep per label, and the columns of the kept flights' treads and
+    landings as a mask over a window of the grid (None: no candidate). All of it works
+    on the window around the candidates' cells, padded by both reaches.
+    """
+    cand = np.where((keep | held)[labels], labels, 0)
+    if not cand.any():
+        return np.zeros_like(keep), None, np.zeros((0, 0), dtype=bool)
+    pad = int(np.ceil((cfg.tread_reach_m + cfg.landing_reach_m) / (block * voxel_size))) + 1
+    rows, cols = np.flatnonzero(cand.any(axis=1)), np.flatnonzero(cand.any(axis=0))
+    ch, cw = cand.shape
+    cr = slice(max(int(rows[0]) - pad, 0), min(int(rows[-1]) + pad + 1, ch))
+    cc = slice(max(int(cols[0]) - pad, 0), min(int(cols[-1]) + pad + 1, cw))
+    win = (slice(cr.start * block, cr.stop * block), slice(cc.start * block, cc.stop * block))
+    up = up_top[win]
+    origin = (win[0].start, win[1].start)
+    treads = _flight_treads(up, cand[cr, cc], block, coef, origin, voxel_size, cfg)
+    keep = (keep & (_first_step(up, treads, len(keep), voxel_size, cfg) <= cfg.max_riser_m)) | held
+    flight = np.where(keep[treads], treads, 0)
+    risers = np.zeros(up.shape, dtype=bool)
+    ti, tj = tilt_ijk[:, 0] - origin[0], tilt_ijk[:, 1] - origin[1]
+    inside = (ti >= 0) & (ti < up.shape[0]) & (tj >= 0) & (tj < up.shape[1])
+    risers[ti[inside], tj[inside]] = True
+    return keep, win, (flight > 0) | _landings(up, flight, risers, voxel_size, cfg)
+
+
+def _flight_treads(
+    up_top: npt.NDArray[np.int16],
+    cand: npt.NDArray[np.int64],
+    block: int,
+    coef: FloatArray,
+    origin: tuple[int, int],
+    voxel_size: float,
+    cfg: StairConfig,
+) -> npt.NDArray[np.int64]:
+    """Per column, the label of the candidate flight whose plane its up-facing top lies on.
+
+    `up_top` and `cand` (per cell: the candidate's label, 0 none) cover a window of the
+    grid whose first column is `origin`. Seeds are the columns of a flight's cells and
+    their one-cell border (the middle of a tread deeper than a cell has no tilted voxel,
+    yet it is part of the flight); from there the flight grows over connected on-plane
+    tops for `tread_reach_m`: seen from above, a flight going down shows its treads but
+    hides its risers, so the treads nearest the floor hold no tilted voxel at all.
+    """
+    near = np.where(cand > 0, cand, ndimage.maximum_filter(cand, size=3, mode="constant"))
+    seed = _to_columns(near, block)
+
+    def on_plane(box: tuple[slice, slice], label: int) -> BoolGrid:
+        top = up_top[box]
+        ii, jj = np.ogrid[box[0], box[1]]
+        a, b, c = coef[label]
+        x, y = (ii + origin[0] + 0.5) * voxel_size, (jj + origin[1] + 0.5) * voxel_size
+        plane = a * x + b * y + c
+        return np.asarray((top != NO_MAX) & (np.abs((top + 0.5) * voxel_size - plane) <= cfg.plane_tolerance_m))
+
+    return _grow(seed, on_plane, round(cfg.tread_reach_m / voxel_size), up_top == NO_MAX, seeds_must_pass=True)
+
+
+def _on_plane(
+    up_top: npt.NDArray[np.int16],
+    i: npt.NDArray[np.int64],
+    j: npt.NDArray[np.int64],
+    lab: npt.NDArray[np.int64],
+    coef: FloatArray,
+    voxel_size: float,
+    cfg: StairConfig,
+) -> npt.NDArray[np.bool_]:
+    """Whether the up-facing tops of columns (i, j) lie on the planes of flights `lab`."""
+    top = up_top[i, j]
+    z = (top.astype(np.float64) + 0.5) * voxel_size
     xy = (np.column_stack([i, j]).astype(np.float64) + 0.5) * voxel_size
-    on = np.abs(z - _plane_z(coef, lab, xy)) <= cfg.plane_tolerance_m
-    out = np.zeros(up_top.shape, dtype=bool)
-    out[i[on], j[on]] = True
+    return np.asarray((top != NO_MAX) & (np.abs(z - _plane_z(coef, lab, xy)) <= cfg.plane_tolerance_m))
+
+
+def _landings(
+    up_top: npt.NDArray[np.int16],
+    flight: npt.NDArray[np.int64],
+    risers: BoolGrid,
+    voxel_size: float,
+    cfg: StairConfig,
+) -> BoolGrid:
+    """Columns level (within `max_riser_m`) with a flight's far-end tread, reached within
+    `landing_reach_m` from its risers: the landing at its foot (or head) on another floor.
+
+    `flight` labels each flight's columns, `risers` marks the columns holding its tilted
+    voxels (the reach counts from the last riser, not from the floor the plane's tolerance
+    already took in). The far end is the tread farthest (in height) from this floor; the
+    floor there lies metres off this floor's surface, so without it the map would end at
+    the last step.
+    """
+    steps = round(cfg.landing_reach_m / voxel_size)
+    i, j = np.nonzero(flight)
+    if steps <= 0 or not len(i):
+        return np.zeros(up_top.shape, dtype=bool)
+    lab = flight[i, j]
+    z = up_top[i, j].astype(np.int64)
+    n = int(lab.max()) + 1
+    lo = np.full(n, np.iinfo(np.int64).max)
+    hi = np.full(n, np.iinfo(np.int64).min)
+    np.minimum.at(lo, lab, z)
+    np.maximum.at(hi, lab, z)
+    far = np.where(np.abs(lo) >= np.abs(hi), lo, hi)
+    tol = round(cfg.max_riser_m / voxel_size)
+
+    def level(box: tuple[slice, slice], label: int) -> BoolGrid:
+        top = up_top[box]
+        return np.asarray((top != NO_MAX) & (np.abs(top.astype(np.int64) - far[label]) <= tol))
+
+    seed = np.where(risers, flight, 0)
+    return (_grow(seed, level, steps, up_top == NO_MAX) > 0) & (flight == 0)
+
+
+def _grow(
+    seed: npt.NDArray[np.int64],
+    accept: Callable[[tuple[slice, slice], int], BoolGrid],
+    steps: int,
+    unknown: BoolGrid,
+    seeds_must_pass: bool = False,
+) -> npt.NDArray[np.int64]:
+    """Geodesic growth of each label of a label map (0: none) by up to `steps` 8-connected
+    rings over the columns `accept(box, label)` admits (a mask over the label's box).
+
+    Growth passes through small holes of `unknown` columns (a tread partly hidden behind a
+    nosing: what a closing of the known columns fills) but the result holds none of them.
+    With `seeds_must_pass`, seed columns the test rejects are dropped first. Each label
+    works on its own bounding box plus the reach; a column taken by one label is kept.
+    """
+    out = seed.copy()
+    if steps <= 0 and not seeds_must_pass:
+        return out
+    h, w = seed.shape
+    for label, sl in enumerate(ndimage.find_objects(seed), start=1):
+        if sl is None:
+            continue
+        box = (
+            slice(max(sl[0].start - steps, 0), min(sl[0].stop + steps, h)),
+            slice(max(sl[1].start - steps, 0), min(sl[1].stop + steps, w)),
+        )
+        ok = accept(box, label)
+        mine = seed[box] == label
+        if seeds_must_pass:
+            mine &= ok
+            out[box][(seed[box] == label) & ~ok] = 0
+        if steps <= 0 or not mine.any():
+            continue
+        hidden = unknown[box]
+        hidden = hidden & ndimage.binary_closing(~hidden, _SQUARE, iterations=_HOLE_CLOSING)
+        grown = ndimage.binary_dilation(mine, _SQUARE, iterations=steps, mask=ok | hidden)
+        target = out[box]
+        target[grown & ~hidden & (target == 0)] = label
     return out
 
 
@@ -251,26 +407,34 @@ def _span_and_gap(
     return span, gap
 
 
-def _treads(
+def _tread_share(
     up_top: npt.NDArray[np.int16],
     labels: npt.NDArray[np.int64],
     block: int,
     coef: FloatArray,
     voxel_size: float,
     cfg: StairConfig,
-) -> tuple[FloatArray, FloatArray]:
-    """Per label: share of its columns' up-facing tops (off the floor) lying on its plane, and
-    the height above (or below) the floor of the lowest (highest) such tread: the first step."""
+) -> FloatArray:
+    """Per label: share of its columns' up-facing tops (off the floor) lying on its plane."""
     n = len(coef)
-    col_lab = np.repeat(np.repeat(labels, block, axis=0), block, axis=1)
+    col_lab = _to_columns(labels, block)
     i, j = np.nonzero((col_lab > 0) & (up_top != NO_MAX))
-    lab = col_lab[i, j].astype(np.int64)
     z = (up_top[i, j].astype(np.float64) + 0.5) * voxel_size
     raised = np.abs(z) >= cfg.floor_junction_m
-    lab, z = lab[raised], z[raised]
-    xy = (np.column_stack([i[raised], j[raised]]).astype(np.float64) + 0.5) * voxel_size
-    on = np.abs(z - _plane_z(coef, lab, xy)) <= cfg.plane_tolerance_m
-    share = np.bincount(lab, weights=on, minlength=n) / np.maximum(np.bincount(lab, minlength=n), 1)
+    i, j = i[raised], j[raised]
+    lab = col_lab[i, j].astype(np.int64)
+    on = _on_plane(up_top, i, j, lab, coef, voxel_size, cfg)
+    return np.asarray(np.bincount(lab, weights=on, minlength=n) / np.maximum(np.bincount(lab, minlength=n), 1))
+
+
+def _first_step(
+    up_top: npt.NDArray[np.int16], treads: npt.NDArray[np.int64], n: int, voxel_size: float, cfg: StairConfig
+) -> FloatArray:
+    """Per label: height above (or below) the floor of its tread nearest the floor (off the
+    floor itself): a flight starts or ends at the floor."""
+    i, j = np.nonzero(treads)
+    z = np.abs((up_top[i, j].astype(np.float64) + 0.5) * voxel_size)
+    raised = z >= cfg.floor_junction_m
     nearest = np.full(n, np.inf)
-    np.minimum.at(nearest, lab[on], np.abs(z[on]))
-    return share, nearest
+    np.minimum.at(nearest, treads[i[raised], j[raised]], z[raised])
+    return nearest
