@@ -4,7 +4,10 @@ Every finished episode is appended (flushed, fsynced) to `RUN_DIR/episodes.jsonl
 as it finishes; `resume=True` skips the episodes already there. Planners that
 wait on a network run `concurrency` episodes at once per worker (threads), so
 throughput grows with concurrency rather than cores. `workers > 1` or a Ray
-address spreads episodes over Ray worker processes / machines.
+address spreads episodes over Ray worker processes / machines: one process per
+worker (its own GIL and scene cache), `concurrency` threads inside each. CPU-bound
+work (rendering holds the GIL) therefore scales with workers, waiting with
+concurrency.
 """
 
 from __future__ import annotations
@@ -32,8 +35,8 @@ from hsgm.types import Episode
 class RunConfig:
     """How the episodes are spread: worker processes, episodes in flight per worker, Ray."""
 
-    workers: int = 1  # worker processes (> 1 uses Ray on this machine)
-    concurrency: int = 1  # episodes in flight per worker (threads; for network-bound planners)
+    workers: int = 1  # worker processes, 1 CPU each (> 1 uses Ray on this machine; about one per core)
+    concurrency: int = 1  # episodes in flight per worker, on its threads (for network-bound planners)
     ray_address: str | None = None  # join this Ray cluster ("auto" or host:port)
     resume: bool = False  # skip episodes already in RUN_DIR/episodes.jsonl
     limit: int | None = None  # the first N episodes only

@@ -4,12 +4,15 @@ Serves `POST /v1/chat/completions` and `GET /v1/models`. Replies come from a scr
 of `MockReply` or strings, consumed in order), or from a callable given the request body;
 optional fixed latency; injectable failures (HTTP status, malformed body). Requests are
 recorded (bodies, and whether an Authorization header came; the header itself is not kept).
+`simulated_vlm_responder` plays a VLM: a valid decomposition (one subtask per sentence) for
+decomposition prompts, the first legal action for decision prompts.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import re
 import threading
 import time
 from collections.abc import Callable, Iterable
@@ -51,6 +54,7 @@ class MockVLMServer:
     latency_s: float = 0.0
     model: str = "mock-vlm"
     port: int = 0
+    keep_bodies: bool = True  # False: record requests without their bodies (long runs: bodies hold images)
     requests: list[RecordedRequest] = field(default_factory=list)
 
     def __post_init__(self) -> None:
@@ -109,6 +113,8 @@ class MockVLMServer:
         return MockReply(content=item) if isinstance(item, str) else item
 
     def record(self, req: RecordedRequest) -> None:
+        if not self.keep_bodies:
+            req = RecordedRequest(req.path, {}, req.has_auth)
         with self._lock:
             self.requests.append(req)
 
@@ -118,8 +124,8 @@ class _Server(ThreadingHTTPServer):
     daemon_threads = True
 
 
-def _completion(model: str, content: str, body: dict[str, Any], reply: MockReply) -> dict[str, Any]:
-    prompt_len = len(json.dumps(body.get("messages", [])))
+def _completion(model: str, content: str, body: dict[str, Any], reply: MockReply, prompt_len: int) -> dict[str, Any]:
+    """A chat.completion body; `prompt_len` (request bytes) gives the default prompt-token estimate."""
     p_tok = reply.prompt_tokens if reply.prompt_tokens is not None else max(1, prompt_len // 4)
     c_tok = reply.completion_tokens if reply.completion_tokens is not None else max(1, len(content) // 4)
     return {
@@ -180,18 +186,91 @@ def _make_handler(server: MockVLMServer) -> type[BaseHTTPRequestHandler]:
                 err = {"error": {"message": f"mock failure {reply.status}", "type": "mock", "code": reply.status}}
                 self._send(reply.status, json.dumps(err))
             else:
-                self._send(200, json.dumps(_completion(server.model, reply.content, body, reply)))
+                self._send(200, json.dumps(_completion(server.model, reply.content, body, reply, len(raw))))
 
     return Handler
 
 
 def first_waypoint_responder(body: dict[str, Any]) -> str:
-    """A simulated VLM: picks the first legal action offered in the prompt text."""
+    """A simulated VLM for decision prompts: the first legal action (the schema's enum, else the prompt text)."""
+    return json.dumps({"movement": "", "observation": "", "thought": "", "plan": "go on", "action": _first_legal(body)})
+
+
+def _first_legal(body: dict[str, Any]) -> str:
+    enum = _schema(body).get("properties", {}).get("action", {}).get("enum")
+    if isinstance(enum, list) and enum:
+        return str(enum[0])
     text = json.dumps(body.get("messages", []))
     marker = "Legal actions: "
     at = text.rfind(marker)
-    first = text[at + len(marker) :].split(",")[0].split("\\n")[0].strip() if at >= 0 else "STOP"
-    return json.dumps({"movement": "", "observation": "", "thought": "", "plan": "go on", "action": first})
+    return text[at + len(marker) :].split(",")[0].split("\\n")[0].strip() if at >= 0 else "STOP"
+
+
+def _schema(body: dict[str, Any]) -> dict[str, Any]:
+    fmt = body.get("response_format")
+    schema = fmt.get("json_schema", {}).get("schema", {}) if isinstance(fmt, dict) else {}
+    return schema if isinstance(schema, dict) else {}
+
+
+def _text_of(message: dict[str, Any]) -> str:
+    content = message.get("content", "")
+    if isinstance(content, list):
+        return "\n".join(str(p.get("text", "")) for p in content if isinstance(p, dict) and p.get("type") == "text")
+    return str(content)
+
+
+def is_decomposition_request(body: dict[str, Any]) -> bool:
+    """Whether a chat request asks to split an instruction into subtasks (hsgm's decomposition prompt)."""
+    if "subtasks" in _schema(body).get("properties", {}):
+        return True
+    system = [_text_of(m) for m in body.get("messages", []) if isinstance(m, dict) and m.get("role") == "system"]
+    return any('{"subtasks"' in s for s in system)
+
+
+_INSTRUCTION_PREFIX = 'Instruction: "'
+
+
+def instruction_of(body: dict[str, Any]) -> str | None:
+    """The instruction quoted in the first user message (`Instruction: "..."`), or None."""
+    users = [_text_of(m) for m in body.get("messages", []) if isinstance(m, dict) and m.get("role") == "user"]
+    if not users or not users[0].startswith(_INSTRUCTION_PREFIX):
+        return None
+    text = users[0][len(_INSTRUCTION_PREFIX) :]
+    return text[:-1] if text.endswith('"') else text
+
+
+# a sentence: from a non-space character to sentence-final punctuation followed by a space or the end
+_SENTENCE = re.compile(r"\S.*?(?:[.!?\u0964\u3002]+(?=\s|$)|$)", re.DOTALL)
+
+
+def sentence_spans(instruction: str) -> list[tuple[int, int]]:
+    """(start, end) of each sentence of `instruction`, whitespace-trimmed; a span without a letter
+    or digit (stray punctuation) joins the previous one. Exact spans of the text, in order."""
+    spans: list[tuple[int, int]] = []
+    for m in _SENTENCE.finditer(instruction):
+        start, end = m.start(), m.start() + len(m.group(0).rstrip())
+        if spans and not any(c.isalnum() for c in instruction[start:end]):
+            spans[-1] = (spans[-1][0], end)
+        elif end > start:
+            spans.append((start, end))
+    return spans
+
+
+def decomposition_answer(instruction: str) -> str:
+    """A valid decomposition answer: one subtask per sentence, each text an exact span."""
+    spans = sentence_spans(instruction) or [(0, len(instruction))]
+    subtasks = [{"text": instruction[a:b], "end_state": f"done: {instruction[a:b]}"} for a, b in spans]
+    return json.dumps({"subtasks": subtasks}, ensure_ascii=False)
+
+
+def simulated_vlm_responder(body: dict[str, Any]) -> str:
+    """A simulated VLM: decomposition prompts get one subtask per sentence, decision prompts the
+    first legal action. Used by `hsgm bench eval` and `python -m hsgm.planning.mock_server`."""
+    if is_decomposition_request(body):
+        instruction = instruction_of(body)
+        if instruction is not None and instruction.strip():
+            return decomposition_answer(instruction)
+    return first_waypoint_responder(body)
 
 
 def main(argv: list[str] | None = None) -> None:
@@ -200,7 +279,8 @@ def main(argv: list[str] | None = None) -> None:
     ap.add_argument("--port", type=int, default=0)
     ap.add_argument("--latency", type=float, default=0.0, help="seconds per reply")
     args = ap.parse_args(argv)
-    with MockVLMServer(responder=first_waypoint_responder, latency_s=args.latency, port=args.port) as srv:
+    server = MockVLMServer(responder=simulated_vlm_responder, latency_s=args.latency, port=args.port, keep_bodies=False)
+    with server as srv:
         print(srv.base_url, flush=True)
         try:
             while True:
