@@ -10,6 +10,7 @@ import sys
 import time
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from hsgm.eval.episode import EpisodeSettings
@@ -98,3 +99,17 @@ def test_images_map_and_reports_come_out_of_a_run(tmp_path: Path) -> None:
     assert write_report(out).is_file() and (out / "episodes" / "0.html").is_file()
     rrd = write_run_rrds(out)[0]
     assert rrd.read_bytes()[:3] == b"RRF" and b"world/map" in rrd.read_bytes()
+
+
+def test_every_kth_episode_then_the_limit() -> None:
+    from hsgm.datasets.dataset import Dataset
+    from hsgm.errors import ConfigError
+    from hsgm.eval.runner import select_episodes
+    from hsgm.types import Episode
+
+    eps = tuple(Episode(str(i), "s.glb", np.zeros(3), 0.0) for i in range(10))
+    dataset = Dataset("r2r", eps)
+    assert [e.episode_id for e in select_episodes(dataset, None, 4)] == ["0", "4", "8"]
+    assert [e.episode_id for e in select_episodes(dataset, 2, 3)] == ["0", "3"]
+    with pytest.raises(ConfigError, match="--every"):
+        RunConfig(every=0)

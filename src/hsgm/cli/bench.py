@@ -7,6 +7,7 @@ from typing import Annotated
 import typer
 
 from hsgm.cli.common import print_json, resolve_scene
+from hsgm.errors import ConfigError
 
 app = typer.Typer(no_args_is_help=True)
 
@@ -56,12 +57,17 @@ def eval_(
     episodes_c1: Annotated[int, typer.Option(min=1, help="episodes run at concurrency 1")] = 2,
     episodes_cn: Annotated[int, typer.Option(min=1, help="episodes run at the higher concurrency")] = 16,
     max_steps: Annotated[int, typer.Option(min=10, help="step cap per episode")] = 60,
-    workers: Annotated[int, typer.Option(min=1, help="worker processes (Ray) for the parallel measurement")] = 1,
+    workers: Annotated[int, typer.Option(min=0, help="worker processes (Ray) for the parallel measurement; "
+                                                     "0: one per core")] = 0,
+    action_space: Annotated[str, typer.Option(help="vlnce (standard) or polar (reported as non-standard)")] = "vlnce",
     json_out: Annotated[bool, typer.Option("--json", help="print JSON (always on)")] = True,
 ) -> None:
     """Episodes per hour at concurrency 1 and C against a local simulated VLM server."""
     from hsgm.eval.bench_eval import bench_eval
     from hsgm.sim.renderer import limit_blas_threads
 
+    if action_space not in ("vlnce", "polar"):
+        raise ConfigError(f"--action-space must be vlnce or polar, got {action_space!r}")
     limit_blas_threads()
-    print_json(bench_eval(dataset, latency, concurrency, episodes_c1, episodes_cn, max_steps, workers))
+    print_json(bench_eval(dataset, latency, concurrency, episodes_c1, episodes_cn, max_steps, workers,
+                          action_space=action_space))  # type: ignore[arg-type]

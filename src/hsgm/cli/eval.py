@@ -21,6 +21,7 @@ def eval_command(
     action_space: Annotated[str, typer.Option(help="vlnce (15 deg / 0.25 m) or polar (turn, then <= 1 m)")] = "vlnce",
     max_steps: Annotated[int, typer.Option(min=1, help="steps per episode before it is cut off")] = 500,
     limit: Annotated[int | None, typer.Option(min=1, help="only the first N episodes")] = None,
+    every: Annotated[int, typer.Option(min=1, help="every K-th episode (a sample over all scenes)")] = 1,
     out: Annotated[Path, typer.Option(help="run directory")] = Path("runs/eval"),
     json_out: Annotated[bool, typer.Option("--json", help="print the summary JSON as the last line")] = False,
     resume: Annotated[bool, typer.Option(help="continue a run: skip episodes already in OUT/episodes.jsonl")] = False,
@@ -54,7 +55,7 @@ def eval_command(
                                env=EnvConfig(action_space=action_space, max_steps=max_steps),  # type: ignore[arg-type]
                                vlm=vlm, scenes_dir=scenes_dir, episode_time_limit_s=episode_time_limit,
                                objectnav_success_m=objectnav_success, save_images=images)
-    run = RunConfig(workers=workers, concurrency=concurrency, ray_address=ray_address, resume=resume, limit=limit,
+    run = RunConfig(workers=workers, concurrency=concurrency, ray_address=ray_address, resume=resume, limit=limit, every=every,
                     progress=not json_out)
     if ablations:
         summary = _run_ablations(dataset, settings, run, out, ablations)

@@ -39,7 +39,8 @@ class RunConfig:
     concurrency: int = 1  # episodes in flight per worker, on its threads (for network-bound planners)
     ray_address: str | None = None  # join this Ray cluster ("auto" or host:port)
     resume: bool = False  # skip episodes already in RUN_DIR/episodes.jsonl
-    limit: int | None = None  # the first N episodes only
+    limit: int | None = None  # the first N episodes only (after `every`)
+    every: int = 1  # every K-th episode of the split (a sample spread over its scenes)
     progress: bool = True  # a progress bar with ETA and running SR
 
     def __post_init__(self) -> None:
@@ -47,16 +48,20 @@ class RunConfig:
             raise ConfigError(f"--workers and --concurrency must be >= 1, got {self.workers} and {self.concurrency}")
         if self.limit is not None and self.limit < 1:
             raise ConfigError(f"--limit must be >= 1, got {self.limit}")
+        if self.every < 1:
+            raise ConfigError(f"--every must be >= 1, got {self.every}")
 
 
-def select_episodes(dataset: Dataset, limit: int | None) -> tuple[Episode, ...]:
-    return dataset.episodes if limit is None else dataset.episodes[:limit]
+def select_episodes(dataset: Dataset, limit: int | None, every: int = 1) -> tuple[Episode, ...]:
+    """Every `every`-th episode in split order, then the first `limit` of those."""
+    sample = dataset.episodes[::every]
+    return sample if limit is None else sample[:limit]
 
 
 def run_evaluation(dataset_spec: str, settings: EpisodeSettings, run: RunConfig, out: Path) -> dict[str, Any]:
     """Evaluate and write episodes.jsonl, summary.json and summary.md under `out`; returns the summary."""
     dataset = load_named(dataset_spec)
-    episodes = select_episodes(dataset, run.limit)
+    episodes = select_episodes(dataset, run.limit, run.every)
     log = ResultsLog(out, resume=run.resume)
     settings = _with_run_dir(settings, out, dataset_spec)
     _write_run_file(out, dataset_spec, settings, run)
