@@ -199,3 +199,7 @@ def test_final_door_stop_and_bounded_search_for_an_unseen_landmark(make_ctx: Ctx
     capped = [make_ctx("Stop at the fridge.", points=AHEAD_LEFT_RIGHT_BACK, episode_id="cap", step=step, max_steps=200)
               for step in (167, 168)]  # fmt: skip
     assert [planner.decide(ctx).action == STOP for ctx in capped] == [False, True]  # 0.84 of a 200-step cap
+    fridge = [instance(3, "appliances", (-4.0, 0.3))]
+    heading = [make_ctx("stop at the fridge", points=AHEAD_LEFT_RIGHT_BACK, objects=fridge, trajectory=FAR_START,
+                        step=step, max_steps=500) for step in (480, 485)]  # fmt: skip
+    assert [HeuristicPlanner().decide(ctx).action == STOP for ctx in heading] == [False, True]  # cap - 15

@@ -65,6 +65,7 @@ class HeuristicConfig:
     max_ungrounded_decisions: int = 2  # an unseen intermediate landmark / room is dropped after this many
     final_search_steps: int = 420  # an unseen final landmark is searched for until this episode step, then STOP
     final_search_fraction: float = 0.84  # ...or until this fraction of the episode's step cap, when earlier
+    stop_margin_steps: int = 15  # heading for the goal: STOP this many steps before the episode's cap
     late_commit_fraction: float = 0.7  # past this fraction of the search, any chain reaching the goal will do
     goal_patience: int = 3  # decisions without getting closer to the goal before settling (STOP)
     final_stop_m: float = 1.0  # STOP this close to the box of the instruction's final landmark
@@ -207,6 +208,8 @@ class HeuristicPlanner:
             return STOP, f"{where}: stopping"
         if self._stalled(inst, here) and here <= cfg.final_give_up_m:
             return STOP, f"{where}: no closer for {cfg.goal_patience} decisions, stopping"
+        if ctx.max_steps is not None and ctx.step >= ctx.max_steps - cfg.stop_margin_steps:
+            return STOP, f"{where}: the episode's steps run out, stopping here"
         pos = ctx.waypoint_positions()
         if len(pos) == 0:
             return (STOP if here <= cfg.final_settle_m else LEFT), f"{where}, no waypoints"
