@@ -75,6 +75,7 @@ class HeuristicConfig:
     start_exclude_m: float = 2.5  # an instance this close to the episode start is not the goal (goals lie >= 5 m away)
     objectnav_stop_m: float = 0.7  # ObjectNav: STOP this close to the target's box
     objectnav_settle_m: float = 0.8  # ...or this close when no waypoint gets closer (view points: <= 1 m)
+    objectnav_give_up_m: float = 1.0  # ...or this close after `goal_patience` decisions without progress
     objectnav_floor_decisions: int = 10  # ObjectNav: target unseen after this many decisions on a floor: take the stairs
     w_direction: float = 1.0  # weight of agreement with the wanted bearing
     w_novelty: float = 1.0  # weight of distance from the past path (capped at 2 m)
@@ -213,7 +214,7 @@ class HeuristicPlanner:
         pos = ctx.waypoint_positions()
         if len(pos) == 0:
             return (STOP if here <= cfg.final_settle_m else LEFT), f"{where}, no waypoints"
-        walk = self._closer_by_walking(ctx, inst)
+        walk = self._closer_by_walking(ctx, inst, cfg.final_stop_m)
         if walk is not None:
             k = ctx.waypoints[walk[0]].id
             return PlannerAction.to_waypoint(k), f"{where}; waypoint {k} is {walk[1]:.1f} m walk from it"
@@ -227,13 +228,15 @@ class HeuristicPlanner:
         k = ctx.waypoints[i].id
         return PlannerAction.to_waypoint(k), f"{where}; waypoint {k} is {dist[i]:.1f} m from it"
 
-    def _closer_by_walking(self, ctx: DecisionContext, inst: SemanticInstance) -> tuple[int, float] | None:
+    def _closer_by_walking(
+        self, ctx: DecisionContext, inst: SemanticInstance, reach_m: float
+    ) -> tuple[int, float] | None:
         """(index, walk in m) of the waypoint with the shortest walk (over the mapped floor) to
-        within reach of `inst`, when that walk is shorter than the agent's own; else None."""
+        within `reach_m` of `inst`, when that walk is shorter than the agent's own; else None."""
         fm = self._frontier_map
         if fm is None or not ctx.waypoints:
             return None
-        field = fm.walk_to_box(inst.center, inst.extent, self.config.final_stop_m)
+        field = fm.walk_to_box(inst.center, inst.extent, reach_m)
         if field is None:
             return None
         here = fm.lookup(field, ctx.pose.position)[0]
@@ -449,7 +452,7 @@ class HeuristicPlanner:
         inst = ground(ctx.semantic, ctx.pose.position, ctx.floor_index, landmark=category)
         key = (ctx.episode_id, ctx.object_goal, ctx.floor_index)
         if all(k[:2] != key[:2] for k in self._floor_decisions):
-            self._floor_decisions = {}  # a new episode
+            self._floor_decisions, self._goal_best = {}, (-1, np.inf, 0)  # a new episode
         self._floor_decisions[key] = self._floor_decisions.get(key, 0) + 1
         if inst is None or not self._on_this_floor(ctx, inst):
             if inst is not None or self._floor_decisions[key] > self.config.objectnav_floor_decisions:
@@ -460,10 +463,12 @@ class HeuristicPlanner:
         here = box_distance(ctx.pose.position, inst)
         if here <= self.config.objectnav_stop_m:
             return STOP, f"{category} #{inst.id} is {here:.2f} m away: stopping"
+        if self._stalled(inst, here) and here <= self.config.objectnav_give_up_m:
+            return STOP, f"{category} #{inst.id} at {here:.2f} m: no closer for a while, stopping"
         pos = ctx.waypoint_positions()
         if len(pos) == 0:
             return LEFT, f"{category} at {here:.1f} m but no waypoints: turning"
-        walk = self._closer_by_walking(ctx, inst)
+        walk = self._closer_by_walking(ctx, inst, self.config.objectnav_stop_m)
         if walk is not None:
             k = ctx.waypoints[walk[0]].id
             return PlannerAction.to_waypoint(k), f"{category} seen; waypoint {k} is {walk[1]:.1f} m walk from it"
@@ -495,7 +500,8 @@ class HeuristicPlanner:
             return None
         to_stairs = np.minimum(stair_distances(geo, pos), 10.0)
         rise = sign * (pos[:, 2] - ctx.pose.position[2])
-        score = -to_stairs + 4.0 * np.clip(rise, -0.5, 1.0) + 0.3 * self._novelty(ctx, pos)
+        unvisited = np.array([not w.visited for w in ctx.waypoints], dtype=np.float64)
+        score = -to_stairs + 4.0 * np.clip(rise, -0.5, 1.0) + self._novelty(ctx, pos) + unvisited
         k = ctx.waypoints[int(np.argmax(score))].id
         return PlannerAction.to_waypoint(k), f"waypoint {k} leads {'up' if sign > 0 else 'down'} the stairs"
 
