@@ -122,6 +122,16 @@ def test_objectnav_explores_then_goes_to_the_target_and_stops(make_ctx: Ctx) -> 
     assert planner.decide(close).action == STOP
 
 
+def test_objectnav_settles_when_no_decision_brings_it_closer(make_ctx: Ctx) -> None:
+    text = "Navigate to the target object toilet and get as close to it as possible."
+    planner = HeuristicPlanner()
+    toilet = [instance(5, "toilet", (0.0, 1.25))]  # box 0.95 m away: past the 0.8 m settle distance
+    stuck = [make_ctx(text, points=[(1.5, -1.0), (-1.5, -1.0)], task="objectnav", object_goal="toilet",
+                      objects=toilet, episode_id="stall") for _ in range(4)]  # fmt: skip
+    actions = [planner.decide(ctx).action for ctx in stuck]
+    assert [a == STOP for a in actions] == [False, False, False, True]  # 3 decisions after the first: no closer
+
+
 def test_objectnav_goal_names_go_through_the_synonyms(make_ctx: Ctx) -> None:
     ctx = make_ctx(
         "Navigate to the target object couch.",
