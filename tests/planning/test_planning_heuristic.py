@@ -213,3 +213,19 @@ def test_final_door_stop_and_bounded_search_for_an_unseen_landmark(make_ctx: Ctx
     heading = [make_ctx("stop at the fridge", points=AHEAD_LEFT_RIGHT_BACK, objects=fridge, trajectory=FAR_START,
                         step=step, max_steps=500) for step in (480, 485)]  # fmt: skip
     assert [HeuristicPlanner().decide(ctx).action == STOP for ctx in heading] == [False, True]  # cap - 15
+
+
+def test_no_closer_waypoint_turns_to_face_the_goal_once_then_stops(make_ctx: Ctx) -> None:
+    planner = HeuristicPlanner()
+    fridge = [instance(3, "appliances", (0.0, 1.8))]  # box 1.5 m to the left; the waypoints lie behind
+    ctxs = [make_ctx("stop at the fridge", points=[(-1.5, 0.0)], objects=fridge, trajectory=FAR_START,
+                     episode_id="face") for _ in range(2)]  # fmt: skip
+    assert [planner.decide(c).action for c in ctxs] == [LEFT, STOP]
+
+
+def test_late_in_the_episode_the_named_colour_is_waived(make_ctx: Ctx) -> None:
+    white_fridge = [instance(3, "appliances", (-4.0, 0.3), color=(235, 235, 235))]
+    early, late = (make_ctx("stop at the red fridge", points=AHEAD_LEFT_RIGHT_BACK, objects=white_fridge,
+                            trajectory=FAR_START, step=step, max_steps=500) for step in (100, 300))  # fmt: skip
+    assert "final landmark" not in HeuristicPlanner().decide(early).thought
+    assert HeuristicPlanner().decide(late).action == WP(4)  # 0.7 of the 420-step search: take the white one

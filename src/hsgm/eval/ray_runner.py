@@ -25,13 +25,18 @@ RESTARTS = 2  # times Ray restarts a dead worker (and retries its episodes) befo
 
 
 class EpisodeWorker:
-    """One worker process: runs episodes on Ray's actor threads, sharing one scene cache."""
+    """One worker process: runs episodes on Ray's actor threads, sharing one scene cache.
 
-    def __init__(self, dataset: Dataset, settings: EpisodeSettings) -> None:
+    `dataset` may be the dataset's file (with its kind): a restarted worker reloads it from there.
+    """
+
+    def __init__(self, dataset: Dataset | tuple[str, str], settings: EpisodeSettings) -> None:
+        from hsgm.datasets.formats import load_dataset
         from hsgm.sim.renderer import limit_blas_threads
 
         limit_blas_threads()
-        self.dataset, self.settings, self.scenes = dataset, settings, SceneCache()
+        self.dataset = load_dataset(dataset[0], dataset[1]) if isinstance(dataset, tuple) else dataset
+        self.settings, self.scenes = settings, SceneCache()
 
     def run(self, episode: Episode) -> EpisodeRecord:
         return run_episode(episode, self.dataset, self.settings, self.scenes)
@@ -51,8 +56,9 @@ def run_on_ray(episodes: Sequence[Episode], dataset: Dataset, settings: EpisodeS
     try:
         worker_cls = ray.remote(num_cpus=1, max_concurrency=run.concurrency, max_restarts=RESTARTS,
                                 max_task_retries=RESTARTS)(EpisodeWorker)
-        dataset_ref, settings_ref = ray.put(dataset), ray.put(settings)
-        workers = [worker_cls.remote(dataset_ref, settings_ref) for _ in range(min(run.workers, len(episodes)))]
+        # a file is passed by name (not through the object store, which a restarted worker may have lost)
+        source: Dataset | tuple[str, str] = (str(dataset.path), dataset.kind) if dataset.path else dataset
+        workers = [worker_cls.remote(source, settings) for _ in range(min(run.workers, len(episodes)))]
         _Dispatch(ray, workers, iter(episodes), settings, finished).run(run.concurrency)
         for w in workers:
             ray.kill(w)

@@ -15,7 +15,7 @@ after a budget, takes the mapped stairs, `floors.py`), then goes to it and stops
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -116,6 +116,7 @@ class HeuristicPlanner:
         self._frontier_map: FrontierMap | None = None
         self._floor_decisions: dict[tuple[object, ...], int] = {}  # ObjectNav: decisions per (episode, floor)
         self._goal_best: tuple[int, float, int] = (-1, np.inf, 0)  # goal id, closest distance (m), stalled decisions
+        self._faced = -1  # the goal id the agent last turned to face
 
     def decompose(self, instruction: str) -> list[Subtask]:
         self._progress = None
@@ -161,7 +162,7 @@ class HeuristicPlanner:
             first = ctx.subtask_start if ctx.subtask_index == 0 and ctx.subtask_start is not None else None
             start = first if first is not None else (traj[0] if len(traj) else ctx.pose.position)
             self._episode, self._ends = episode, {}
-            self._goal_best = (-1, np.inf, 0)
+            self._goal_best, self._faced = (-1, np.inf, 0), -1
             self._start = np.asarray(start, dtype=np.float64).copy()
             self._start_floor = ctx.floor_index
         if ctx.subtask_index > 0 and ctx.subtask_start is not None:
@@ -187,9 +188,12 @@ class HeuristicPlanner:
             if box_distance(self._start, i) < self.config.start_exclude_m or not self._on_this_floor(ctx, i)
         )
         match = match_chain(links, instances, self._start, self._start_floor, self.config.skip_cost_m, not_goal)
+        late = ctx.step >= self.config.late_commit_fraction * self._search_end(ctx)
+        if match is None and late:  # a colour name the segmenter's mean colour never matched ("silver" fridge)
+            links = tuple(replace(link, colour=None) for link in links)
+            match = match_chain(links, instances, self._start, self._start_floor, self.config.skip_cost_m, not_goal)
         if match is None or match.final is None:
             return None
-        late = ctx.step >= self.config.late_commit_fraction * self._search_end(ctx)
         blocking = [
             link
             for link, inst in zip(links, match.instances, strict=True)
@@ -221,12 +225,27 @@ class HeuristicPlanner:
         dist = box_distances(pos, inst)
         i = int(np.argmin(dist - 0.05 * self._novelty(ctx, pos)))
         if dist[i] > here - cfg.improve_m:
+            turn = self._face_once(ctx, inst)
+            if turn is not None:
+                return turn, f"{where}: no waypoint gets closer, turning to face it"
             if here <= cfg.final_settle_m:
                 return STOP, f"{where}: no waypoint gets closer, stopping"
             score = self._scores(ctx, None) - np.minimum(dist, 8.0)
             i = int(np.argmax(score))
         k = ctx.waypoints[i].id
         return PlannerAction.to_waypoint(k), f"{where}; waypoint {k} is {dist[i]:.1f} m from it"
+
+    def _face_once(self, ctx: DecisionContext, inst: SemanticInstance) -> PlannerAction | None:
+        """LEFT / RIGHT / AROUND toward `inst` when it lies off the front view (the local waypoints
+        come from the views: facing it offers waypoints beside it), once per goal; else None."""
+        rel = inst.center[:2] - ctx.pose.position[:2]
+        bearing = (np.arctan2(rel[1], rel[0]) - ctx.pose.yaw + np.pi) % (2 * np.pi) - np.pi
+        if self._faced == inst.id or abs(bearing) <= np.pi / 4:
+            return None
+        self._faced = inst.id
+        if abs(bearing) > 3 * np.pi / 4:
+            return AROUND
+        return LEFT if bearing > 0 else RIGHT
 
     def _closer_by_walking(
         self, ctx: DecisionContext, inst: SemanticInstance, reach_m: float
@@ -452,7 +471,7 @@ class HeuristicPlanner:
         inst = ground(ctx.semantic, ctx.pose.position, ctx.floor_index, landmark=category)
         key = (ctx.episode_id, ctx.object_goal, ctx.floor_index)
         if all(k[:2] != key[:2] for k in self._floor_decisions):
-            self._floor_decisions, self._goal_best = {}, (-1, np.inf, 0)  # a new episode
+            self._floor_decisions, self._goal_best, self._faced = {}, (-1, np.inf, 0), -1  # a new episode
         self._floor_decisions[key] = self._floor_decisions.get(key, 0) + 1
         if inst is None or not self._on_this_floor(ctx, inst):
             if inst is not None or self._floor_decisions[key] > self.config.objectnav_floor_decisions:
