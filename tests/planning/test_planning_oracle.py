@@ -56,3 +56,16 @@ def test_needs_a_path_or_goal() -> None:
 def test_decompose_is_one_subtask() -> None:
     (s,) = OraclePlanner().decompose("  Walk to the sofa. Then stop.  ")
     assert s.text == "Walk to the sofa. Then stop." and s.span == (2, 30)
+
+
+def test_oscillating_near_the_goal_settles_with_a_stop() -> None:
+    # the agent keeps landing short of the waypoint it chose: its distance left never improves
+    path = np.array([[0.0, 0, 0], [5.0, 0, 0]])
+    planner = OraclePlanner()
+    ctx = make_context("go to the goal", pose=(4.0, 0.0, 0.0), points=[(4.6, 0.0)], reference_path=path,
+                       episode_id="osc")
+    actions = [planner.decide(ctx).action for _ in range(5)]
+    assert actions[:4] == [WP(1)] * 4 and actions[4] == STOP  # 1 m from the goal, inside half the 3 m radius
+    far = make_context("go to the goal", pose=(0.5, 0.0, 0.0), points=[(1.1, 0.0)], reference_path=path,
+                       episode_id="far")
+    assert all(planner.decide(far).action == WP(1) for _ in range(6))  # 4.5 m away: never settles there
