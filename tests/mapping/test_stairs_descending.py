@@ -12,7 +12,7 @@ from map_scenes import STAIR_X0, TOP
 from hsgm.agent.views import nav_points_in_views
 from hsgm.datasets.gt import follow
 from hsgm.mapping.columns import NO_MAX
-from hsgm.mapping.config import StairConfig
+from hsgm.mapping.config import MapConfig, StairConfig
 from hsgm.mapping.hsgm_map import HSGMMap
 from hsgm.mapping.local_waypoints import local_waypoints
 from hsgm.mapping.stairs import stair_cells
@@ -21,7 +21,7 @@ from hsgm.scenes.samples import staircase
 from hsgm.sim.env import NavEnv
 from hsgm.types import FloatArray, Pose, VlnceAction
 
-CFG = StairConfig()
+CFG = StairConfig(landing_reach_m=1.0)  # the landing growth is off by default; these tests switch it on
 RUN, RISE, STEPS = 8, 4, 8  # 0.4 m treads, 0.2 m risers (5 cm voxels)
 FOOT = 40  # row of the flight's first riser; rows below it are the landing
 K_LOW = -STEPS * RISE - 1  # the lower floor, 1.65 m below this floor (the top tread is at -0.05 m)
@@ -132,7 +132,7 @@ def walk_down() -> list[Step]:
     env.reset(options={"pose": START})
     gt = follow(env.navmesh, START, GOAL)
     assert gt is not None
-    hsgm, graph = HSGMMap(), WaypointGraph()
+    hsgm, graph = HSGMMap(MapConfig(stairs=CFG)), WaypointGraph()
     steps: list[Step] = []
     actions = [a for a in gt.actions if a != VlnceAction.STOP]
     for k in range(len(actions) + 1):

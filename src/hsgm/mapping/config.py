@@ -68,7 +68,8 @@ class StairConfig:
     floor_junction_m: float = 0.1  # tilted voxels this close to the floor surface are ignored
     max_riser_m: float = 0.25  # a tilted voxel counts when a tread (up-facing) lies at most this far above it
     tread_reach_m: float = 1.0  # a flight grows over connected on-plane treads this far (treads seen without risers)
-    landing_reach_m: float = 1.0  # ... and over the floor level with its far-end tread this far beyond it (0 = off)
+    landing_reach_m: float = 0.0  # ... and over the floor level with its far-end tread this far beyond it (0 = off:
+    # stair nodes skip the obstacle check, so a landing strip can carry edges into walls there)
     upward_only: bool = True  # signed n_z (normals face the camera): ceiling edges tilt down, not stairs
 
     def __post_init__(self) -> None:
