@@ -113,3 +113,11 @@ def test_every_kth_episode_then_the_limit() -> None:
     assert [e.episode_id for e in select_episodes(dataset, 2, 3)] == ["0", "3"]
     with pytest.raises(ConfigError, match="--every"):
         RunConfig(every=0)
+
+
+def test_printed_json_is_strict_nan_becomes_null() -> None:
+    from hsgm.cli.common import to_jsonable
+
+    text = json.dumps(to_jsonable({"ndtw": float("nan"), "spl": np.float64(0.123456), "ne": float("inf")}),
+                      allow_nan=False)  # raises on NaN / inf
+    assert json.loads(text) == {"ndtw": None, "spl": 0.1235, "ne": None}

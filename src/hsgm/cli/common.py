@@ -41,7 +41,7 @@ def to_jsonable(value: Any) -> Any:
     if isinstance(value, np.ndarray):
         return to_jsonable(value.tolist())
     if isinstance(value, np.floating | float):
-        return round(float(value), 4)
+        return round(float(value), 4) if np.isfinite(value) else None  # strict JSON: NaN (undefined) -> null
     if isinstance(value, np.integer):
         return int(value)
     return value
