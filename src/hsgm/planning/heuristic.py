@@ -1,13 +1,12 @@
 """The embedded rule-based planner: no network, no weights (world frame, metres, radians).
 
-VLN: the instruction's final landmark organises the episode (`goal.py`): once an instance
-that may stand for it is mapped (right category, named colour, this floor, past the stairs
-and any earlier mention of the category, not beside the start) the agent heads for it and
-STOPs every remaining subtask within ~1 m of it. Until then it follows the parsed directives
-of the in-progress subtask as direction hints under tight budgets (decisions per directive
-and per subtask, steps per subtask); landmarks are grounded to semantic instances (rooms
-through their typical objects); a local waypoint is chosen by direction, landmark proximity,
-novelty and frontier cells (`frontier.py`).
+VLN: the instruction's landmarks are grounded together as one ordered chain (`chain.py`);
+once the chain reaches the final landmark (every landmark still ahead assigned), the agent
+walks to that instance and STOPs every remaining subtask within ~1 m of it. Until then it
+follows the parsed directives of the in-progress subtask as direction hints under tight
+budgets (decisions per directive and per subtask, steps per subtask); landmarks are grounded
+to semantic instances (rooms through their typical objects); a local waypoint is chosen by
+direction, landmark proximity, novelty and the walk to the nearest frontier (`frontier.py`).
 ObjectNav: explores the same way until the target category is mapped on this floor (else,
 after a budget, takes the mapped stairs, `floors.py`), then goes to it and stops close to it.
 """
@@ -109,11 +108,11 @@ class HeuristicPlanner:
         self.config = config or HeuristicConfig()
         self._progress: _Progress | None = None
         self._episode: tuple[object, ...] | None = None
-        self._ends: dict[int, FloatArray] = {}  # subtask index -> where it ended (P_k)
         self._start: FloatArray = np.zeros(3)  # where the episode began
         self._start_floor = 0  # the active floor index at the episode's first decision
         self._frontier: FloatArray = np.zeros((0, 2))
         self._frontier_map: FrontierMap | None = None
+        self._goal: FinalGoal | None = None  # the instruction's final landmark, read once per decision
         self._floor_decisions: dict[tuple[object, ...], int] = {}  # ObjectNav: decisions per (episode, floor)
         self._goal_best: tuple[int, float, int] = (-1, np.inf, 0)  # goal id, closest distance (m), stalled decisions
         self._faced = -1  # the goal id the agent last turned to face
@@ -130,6 +129,7 @@ class HeuristicPlanner:
                 f"(language {ctx.language!r}); use --planner vlm for this episode"
             )
         self._frontier_map = frontier_map(ctx.geometric) if ctx.geometric is not None else None
+        self._goal = final_goal(ctx.subtasks or (ctx.subtask,)) if ctx.task == "vln" else None
         self._frontier = np.zeros((0, 2)) if self._frontier_map is None else self._frontier_map.cells
         if ctx.task == "objectnav":
             action, thought = self._objectnav(ctx)
@@ -154,19 +154,17 @@ class HeuristicPlanner:
         p.steps = ctx.subtask_steps
         return p
 
-    def _remember_ends(self, ctx: DecisionContext) -> None:
-        """Keep P_{k-1} (the current subtask's start) per episode, for the final goal's exclusions."""
+    def _remember_start(self, ctx: DecisionContext) -> None:
+        """Keep where (and on which floor) the episode began, for the chain and its exclusions."""
         episode = (ctx.episode_id, ctx.instruction)
         if episode != self._episode:
             traj = np.asarray(ctx.trajectory, dtype=np.float64).reshape(-1, 3)
             first = ctx.subtask_start if ctx.subtask_index == 0 and ctx.subtask_start is not None else None
             start = first if first is not None else (traj[0] if len(traj) else ctx.pose.position)
-            self._episode, self._ends = episode, {}
+            self._episode = episode
             self._goal_best, self._faced = (-1, np.inf, 0), -1
             self._start = np.asarray(start, dtype=np.float64).copy()
             self._start_floor = ctx.floor_index
-        if ctx.subtask_index > 0 and ctx.subtask_start is not None:
-            self._ends[ctx.subtask_index - 1] = np.asarray(ctx.subtask_start, dtype=np.float64).copy()
 
     def _final_instance(self, ctx: DecisionContext) -> tuple[FinalGoal, SemanticInstance] | None:
         """The instruction's final landmark, once the chain of its landmarks is grounded (`chain.py`).
@@ -175,7 +173,7 @@ class HeuristicPlanner:
         have already left behind (not seen there: missed, or named loosely) whose category
         differs from the goal's; late in the episode the best chain is taken as it is.
         """
-        goal = final_goal(ctx.subtasks or (ctx.subtask,))
+        goal = self._goal
         if goal is None:
             return None
         if goal.stairs_until >= 0 and ctx.floor_index == self._start_floor:
@@ -275,7 +273,7 @@ class HeuristicPlanner:
         return stalled + 1 >= self.config.goal_patience
 
     def _vln(self, ctx: DecisionContext) -> tuple[PlannerAction, str]:
-        self._remember_ends(ctx)
+        self._remember_start(ctx)
         final = self._final_instance(ctx)
         if final is not None:
             return self._head_for_goal(ctx, final[1])
@@ -317,15 +315,13 @@ class HeuristicPlanner:
         the in-progress subtask is the last that can be searched for, never closed early."""
         return all(d.target is None for sub in ctx.subtasks[ctx.subtask_index + 1 :] for d in sub.directives)
 
-    @staticmethod
-    def _is_goal(ctx: DecisionContext, d: Directive) -> bool:
+    def _is_goal(self, d: Directive) -> bool:
         """`d` names the instruction's final landmark (which only the chain grounds)."""
-        goal = final_goal(ctx.subtasks or (ctx.subtask,))
-        return goal is not None and goal.directive is d
+        return self._goal is not None and self._goal.directive is d
 
     def _target(self, ctx: DecisionContext, d: Directive) -> SemanticInstance | None:
         """The instance `d` points at; never for the final landmark (see `_is_goal`)."""
-        if self._is_goal(ctx, d):
+        if self._is_goal(d):
             return None
         landmark = d.landmark
         if d.kind in (K.GO_UP_STAIRS, K.GO_DOWN_STAIRS):
@@ -342,7 +338,7 @@ class HeuristicPlanner:
             return ctx.floor_index != p.start_floor or abs(dz) >= cfg.floor_change_m
         if d.target is None:
             return d.kind in STOP_KINDS or moved >= cfg.straight_distance_m or p.turned
-        if self._is_goal(ctx, d):
+        if self._is_goal(d):
             return ctx.step >= self._search_end(ctx)  # the chain commits to the goal; until then search
         inst = self._target(ctx, d)
         if inst is None:
