@@ -9,6 +9,7 @@ nearest frontier (over navigable cells, so never through a wall) ranks where to 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 import numpy.typing as npt
@@ -31,14 +32,19 @@ def _cells(points: FloatArray, cell_m: float) -> npt.NDArray[np.int64]:
 
 @dataclass(frozen=True)
 class FrontierMap:
-    """A coarse 2D grid of one floor: navigable cells, frontier cells, and each navigable
-    cell's walking distance (m, over navigable cells) to the nearest frontier cell."""
+    """A coarse 2D grid of one floor: navigable cells, frontier cells, and (`distance`) each
+    navigable cell's walking distance (m, over navigable cells) to the nearest frontier cell."""
 
     origin: npt.NDArray[np.int64]  # (2,) cell index of grid entry [0, 0]
     cell_m: float
     navigable: npt.NDArray[np.bool_]  # (W, H)
     frontier: npt.NDArray[np.bool_]  # (W, H)
-    distance: FloatArray  # (W, H), inf where not navigable or cut off from every frontier
+
+    @cached_property
+    def distance(self) -> FloatArray:
+        """(W, H) walk (m) to the nearest frontier cell, inf where not navigable or cut off from
+        every frontier; computed on first use (only exploring needs it)."""
+        return _walking_distance(self.navigable, self.frontier, self.cell_m)
 
     @property
     def cells(self) -> FloatArray:
@@ -94,7 +100,7 @@ def frontier_map(layer: GeometricLayer, cell_m: float = 0.25) -> FrontierMap | N
     unknown_next = np.zeros(shape, dtype=bool)  # the grid's border stays known-free of nav cells
     unknown_next[1:-1, 1:-1] = ~(known[2:, 1:-1] & known[:-2, 1:-1] & known[1:-1, 2:] & known[1:-1, :-2])
     front = nav_g & unknown_next
-    return FrontierMap(lo, cell_m, nav_g, front, _walking_distance(nav_g, front, cell_m))
+    return FrontierMap(lo, cell_m, nav_g, front)
 
 
 def _walking_distance(nav: npt.NDArray[np.bool_], sources: npt.NDArray[np.bool_], cell_m: float) -> FloatArray:
