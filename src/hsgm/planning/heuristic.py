@@ -36,6 +36,7 @@ from hsgm.planning.frontier import FrontierMap, frontier_map, frontier_scores
 from hsgm.planning.goal import FinalGoal, final_goal
 from hsgm.planning.grounding import box_distance, box_distances, ground
 from hsgm.planning.parse import ground_word, looks_english
+from hsgm.planning.stall import StallWatch
 from hsgm.planning.subtasks import STOP_KINDS, TURN_KINDS, Directive, DirectiveKind, Subtask
 from hsgm.scenes.categories import STRUCTURE
 from hsgm.types import FloatArray
@@ -114,7 +115,7 @@ class HeuristicPlanner:
         self._frontier_map: FrontierMap | None = None
         self._goal: FinalGoal | None = None  # the instruction's final landmark, read once per decision
         self._floor_decisions: dict[tuple[object, ...], int] = {}  # ObjectNav: decisions per (episode, floor)
-        self._goal_best: tuple[int, float, int] = (-1, np.inf, 0)  # goal id, closest distance (m), stalled decisions
+        self._goal_watch = StallWatch(self.config.improve_m, self.config.goal_patience)  # keyed by goal id
         self._faced = -1  # the goal id the agent last turned to face
 
     def decompose(self, instruction: str) -> list[Subtask]:
@@ -162,7 +163,8 @@ class HeuristicPlanner:
             first = ctx.subtask_start if ctx.subtask_index == 0 and ctx.subtask_start is not None else None
             start = first if first is not None else (traj[0] if len(traj) else ctx.pose.position)
             self._episode = episode
-            self._goal_best, self._faced = (-1, np.inf, 0), -1
+            self._faced = -1
+            self._goal_watch.reset()
             self._start = np.asarray(start, dtype=np.float64).copy()
             self._start_floor = ctx.floor_index
 
@@ -209,7 +211,7 @@ class HeuristicPlanner:
         where = f"final landmark {inst.label} #{inst.id} at {here:.1f} m"
         if here <= cfg.final_stop_m:
             return STOP, f"{where}: stopping"
-        if self._stalled(inst, here) and here <= cfg.final_give_up_m:
+        if self._goal_watch.update(inst.id, here) and here <= cfg.final_give_up_m:
             return STOP, f"{where}: no closer for {cfg.goal_patience} decisions, stopping"
         if ctx.max_steps is not None and ctx.step >= ctx.max_steps - cfg.stop_margin_steps:
             return STOP, f"{where}: the episode's steps run out, stopping here"
@@ -262,15 +264,6 @@ class HeuristicPlanner:
             return None
         i = int(np.argmin(walk))
         return (i, float(walk[i])) if walk[i] < here - self.config.improve_m else None
-
-    def _stalled(self, inst: SemanticInstance, here: float) -> bool:
-        """Count decisions that got no closer to `inst` (by `improve_m`); True past `goal_patience`."""
-        gid, best, stalled = self._goal_best
-        if gid != inst.id or here < best - self.config.improve_m:
-            self._goal_best = (inst.id, min(here, best) if gid == inst.id else here, 0)
-            return False
-        self._goal_best = (gid, best, stalled + 1)
-        return stalled + 1 >= self.config.goal_patience
 
     def _vln(self, ctx: DecisionContext) -> tuple[PlannerAction, str]:
         self._remember_start(ctx)
@@ -467,7 +460,8 @@ class HeuristicPlanner:
         inst = ground(ctx.semantic, ctx.pose.position, ctx.floor_index, landmark=category)
         key = (ctx.episode_id, ctx.object_goal, ctx.floor_index)
         if all(k[:2] != key[:2] for k in self._floor_decisions):
-            self._floor_decisions, self._goal_best, self._faced = {}, (-1, np.inf, 0), -1  # a new episode
+            self._floor_decisions, self._faced = {}, -1  # a new episode
+            self._goal_watch.reset()
         self._floor_decisions[key] = self._floor_decisions.get(key, 0) + 1
         if inst is None or not self._on_this_floor(ctx, inst):
             if inst is not None or self._floor_decisions[key] > self.config.objectnav_floor_decisions:
@@ -478,7 +472,7 @@ class HeuristicPlanner:
         here = box_distance(ctx.pose.position, inst)
         if here <= self.config.objectnav_stop_m:
             return STOP, f"{category} #{inst.id} is {here:.2f} m away: stopping"
-        if self._stalled(inst, here) and here <= self.config.objectnav_give_up_m:
+        if self._goal_watch.update(inst.id, here) and here <= self.config.objectnav_give_up_m:
             return STOP, f"{category} #{inst.id} at {here:.2f} m: no closer for a while, stopping"
         pos = ctx.waypoint_positions()
         if len(pos) == 0:

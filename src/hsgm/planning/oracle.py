@@ -14,6 +14,7 @@ import numpy as np
 
 from hsgm.errors import PlannerError
 from hsgm.planning.context import AROUND, LEFT, RIGHT, STOP, Decision, DecisionContext, PlannerAction
+from hsgm.planning.stall import StallWatch
 from hsgm.planning.subtasks import Subtask
 from hsgm.types import FloatArray
 
@@ -56,7 +57,7 @@ class OraclePlanner:
 
     def __init__(self, config: OracleConfig | None = None) -> None:
         self.config = config or OracleConfig()
-        self._best: tuple[str | None, float, int] = (None, np.inf, 0)  # episode, best distance left (m), stalls
+        self._watch = StallWatch(self.config.min_progress_m, self.config.patience)  # keyed by episode
 
     def decompose(self, instruction: str) -> list[Subtask]:
         """One subtask: the whole instruction (the oracle needs no language)."""
@@ -99,7 +100,7 @@ class OraclePlanner:
         total = float(np.sum(np.linalg.norm(np.diff(path * scale, axis=0), axis=1)))
         arc0, lat0 = _project(path, ctx.pose.position, cfg.z_weight)
         here = total - arc0[0] + cfg.lateral_weight * lat0[0]
-        if self._stalled(ctx, here) and to_goal <= ctx.goal_radius * 0.5:
+        if self._watch.update(ctx.episode_id, here) and to_goal <= ctx.goal_radius * 0.5:
             return STOP, f"no progress for {cfg.patience} decisions; goal {to_goal:.2f} m away"
         pos = ctx.waypoint_positions()
         if len(pos) == 0:
@@ -118,16 +119,6 @@ class OraclePlanner:
                 return turn, "no waypoint advances: turning toward the path"
         k = ctx.waypoints[i].id
         return PlannerAction.to_waypoint(k), f"waypoint {k}: {remaining[i]:.1f} m left on the path"
-
-    def _stalled(self, ctx: DecisionContext, here: float) -> bool:
-        """Count decisions that beat the episode's best distance left by less than `min_progress_m`
-        (the agent oscillates between waypoints it never quite reaches); True past `patience`."""
-        key, best, count = self._best
-        if key != ctx.episode_id or here < best - self.config.min_progress_m:
-            self._best = (ctx.episode_id, here if key != ctx.episode_id else min(here, best), 0)
-            return False
-        self._best = (key, best, count + 1)
-        return count + 1 >= self.config.patience
 
     def _turn_toward(self, ctx: DecisionContext, path: FloatArray, arc: float) -> PlannerAction | None:
         """LEFT / RIGHT / AROUND toward the path ~1.5 m ahead; None when it is already ahead."""
