@@ -1,4 +1,4 @@
-"""Going down stairs: a flight seen from above, its landing on the floor below, the switch there."""
+"""Going down stairs: a flight seen from above, its landing on the floor below, the switch near it."""
 
 from __future__ import annotations
 
@@ -12,7 +12,7 @@ from map_scenes import STAIR_X0, TOP
 from hsgm.agent.views import nav_points_in_views
 from hsgm.datasets.gt import follow
 from hsgm.mapping.columns import NO_MAX
-from hsgm.mapping.config import MapConfig, StairConfig
+from hsgm.mapping.config import FloorConfig, MapConfig, StairConfig
 from hsgm.mapping.hsgm_map import HSGMMap
 from hsgm.mapping.local_waypoints import local_waypoints
 from hsgm.mapping.stairs import stair_cells
@@ -174,9 +174,11 @@ def test_local_waypoints_lead_down_the_flight_and_onto_its_foot(descent: list[St
     assert at_foot, "no local waypoint on the landing at the flight's foot before the floor switch"
 
 
-def test_walking_down_switches_to_the_lower_floor_on_the_landing(descent: list[Step]) -> None:
+def test_walking_down_switches_to_the_lower_floor_from_the_last_treads(descent: list[Step]) -> None:
     switches = [s for s in descent if s.switched]
     assert len(switches) == 1
     s = switches[0]
-    assert s.floor != descent[0].floor and s.pose.position[2] < 0.2 and s.pose.position[0] < STAIR_X0 + 0.3
+    below = FloorConfig().platform_max_below_m  # the floor below is a platform this far under the feet
+    assert s.floor != descent[0].floor and 0.1 < s.pose.position[2] <= below + 0.02
+    assert s.pose.position[0] < STAIR_X0 + 4 * 0.28  # on one of the last four treads (0.28 m runs)
     assert descent[-1].floor == s.floor

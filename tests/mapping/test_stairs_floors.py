@@ -181,3 +181,21 @@ def test_switch_rule_needs_both_a_platform_and_a_large_height_change() -> None:
     assert fm.active_map is fm.map(0)
     with pytest.raises(KeyError, match="no floor 5"):
         fm.map(5)
+
+
+def test_a_floor_a_few_risers_below_the_feet_is_a_platform_even_under_a_densely_seen_tread() -> None:
+    cfg = FloorConfig()  # platform_max_below_m = 0.7
+    feet = np.array([0.0, 0.0, 0.55])
+    dense_tread = np.repeat(_tread(0.55), 20, axis=0)  # 20x the points per m2 of the floor: the camera's near field
+    floor = _disc(0.0, 1.5) + np.array([1.6, 0.0, 0.0])  # the floor past the foot of the flight
+    platform = detect_platform(np.concatenate([dense_tread, floor]), feet, cfg)
+    assert platform is not None and platform.height == pytest.approx(0.0, abs=1e-6)
+    assert detect_platform(floor, np.array([0.0, 0.0, 0.9]), cfg) is None  # 0.9 m below: out of the window
+
+
+def test_a_half_landing_is_no_floor_even_when_the_agent_is_high_enough() -> None:
+    fm = FloorManager(FloorConfig(floor_to_ceiling_m=2.5))  # alpha * H = 1.875 m
+    fm.update(Pose(np.array([0.0, 0.0, 0.0]), 0.0), _disc(0.0, 1.5))
+    assert fm.update(Pose(np.array([0.0, 0.0, 1.9]), 0.0), _disc(1.4, 1.5)) is False  # the landing at 1.4 m
+    assert fm.update(Pose(np.array([0.0, 0.0, 2.3]), 0.0), _disc(1.9, 1.5)) is True  # 1.9 m up: a floor
+    assert fm.active_height == pytest.approx(1.9)

@@ -87,7 +87,8 @@ class FloorConfig:
     platform_min_nz: float = 0.95  # a platform's normal has |n_z| at least this (paper)
     platform_min_area_m2: float = 1.0  # a platform's inliers cover at least this area
     platform_inlier_m: float = 0.03  # inlier distance to the plane
-    platform_max_offset_m: float = 0.15  # the plane must lie this close to the agent's feet
+    platform_max_offset_m: float = 0.15  # the plane may lie this far above the agent's feet ...
+    platform_max_below_m: float = 0.7  # ... and this far below them (a few risers: going down a flight)
     switch_alpha: float = 0.75  # switch when |dH| >= alpha * floor-to-ceiling height (paper)
     floor_to_ceiling_m: float = 2.5  # H_floor, the floor-to-ceiling height used by the rule
     same_floor_tolerance_m: float = 0.5  # a platform this close to a known floor's height is that floor

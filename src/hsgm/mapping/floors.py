@@ -1,15 +1,20 @@
 """Floors: one geometric map per storey and the paper's floor-switch rule (supplementary).
 
 A platform is a horizontal plane (|n_z| >= 0.95) under the agent: fitted to the
-step's points within `platform_radius_m` (xy) of the feet, lying within
-`platform_max_offset_m` of the feet, whose inliers cover at least
-`platform_min_area_m2` (counted as distinct 5 cm cells, so the density of image
-points does not matter). The fit is robust without random sampling: the mode
-of the points' heights seeds the inlier set, a least-squares plane (SVD) is
-fitted to it and the inliers are re-selected by distance to that plane.
+step's points within `platform_radius_m` (xy) of the feet, lying at most
+`platform_max_offset_m` above and `platform_max_below_m` below the feet, whose
+inliers cover at least `platform_min_area_m2` (counted as distinct 5 cm cells, so
+the density of image points does not matter). The fit is robust without random
+sampling: the height band covering the most area seeds the inlier set, a
+least-squares plane (SVD) is fitted to it and the inliers are re-selected by
+distance to that plane. The window reaches a few risers below the feet because a
+floor is mapped only while it is active: an agent going down a flight must switch
+to the floor below from its last treads, or that floor would never be navigable
+in its map (going up, the top tread is level with the floor above).
 
-Switch rule: on a platform and |z_feet - h_active| >= alpha * H_floor -> the
-platform's height becomes the active floor (an existing floor within
+Switch rule: on a platform and |z_feet - h_active| >= alpha * H_floor, with the
+platform itself that far from the active floor (a half landing is not a floor) ->
+the platform's height becomes the active floor (an existing floor within
 `same_floor_tolerance_m`, or a new one). Floor indices count in discovery order.
 """
 
@@ -52,13 +57,14 @@ def detect_platform(points: PointArray, feet: FloatArray, cfg: FloorConfig) -> P
     p = np.asarray(points)
     f = feet.astype(p.dtype)
     r2 = (p[:, 0] - f[0]) ** 2 + (p[:, 1] - f[1]) ** 2
-    near = (r2 <= cfg.platform_radius_m**2) & (np.abs(p[:, 2] - f[2]) <= cfg.platform_max_offset_m)
+    dz = p[:, 2] - f[2]
+    near = (r2 <= cfg.platform_radius_m**2) & (dz <= cfg.platform_max_offset_m) & (dz >= -cfg.platform_max_below_m)
     p = p[near].astype(np.float64)
     if len(p) < 3:
         return None
-    z0 = feet[2] - cfg.platform_max_offset_m
+    z0 = feet[2] - cfg.platform_max_below_m
     bins = np.floor((p[:, 2] - z0) / cfg.platform_inlier_m).astype(np.int64)
-    mode = int(np.argmax(np.bincount(bins)))
+    mode = _widest_band(p, bins, feet)
     seed = np.abs(p[:, 2] - (z0 + (mode + 0.5) * cfg.platform_inlier_m)) <= cfg.platform_inlier_m
     if seed.sum() < 3:
         return None
@@ -71,9 +77,17 @@ def detect_platform(points: PointArray, feet: FloatArray, cfg: FloorConfig) -> P
     ij = np.floor((p[inl, :2] - feet[:2]) / _AREA_CELL_M).astype(np.int64) + (1 << 20)
     area = len(np.unique(ij[:, 0] << 21 | ij[:, 1])) * _AREA_CELL_M**2
     height = float(centre[2] - (normal[0] * (feet[0] - centre[0]) + normal[1] * (feet[1] - centre[1])) / normal[2])
-    if area < cfg.platform_min_area_m2 or abs(height - feet[2]) > cfg.platform_max_offset_m:
+    if area < cfg.platform_min_area_m2 or not -cfg.platform_max_below_m <= height - feet[2] <= cfg.platform_max_offset_m:
         return None
     return Platform(height, normal, float(area), int(inl.sum()))
+
+
+def _widest_band(p: FloatArray, bins: npt.NDArray[np.int64], feet: FloatArray) -> int:
+    """The height bin whose points cover the most distinct 5 cm cells (area, not point count:
+    the tread under the camera gets far more pixels per square metre than the floor beyond)."""
+    ij = np.floor((p[:, :2] - feet[:2]) / _AREA_CELL_M).astype(np.int64) + (1 << 20)
+    keys = np.unique((bins << 42) | (ij[:, 0] << 21) | ij[:, 1])
+    return int(np.argmax(np.bincount(keys >> 42)))
 
 
 class FloorManager:
@@ -129,7 +143,7 @@ class FloorManager:
             return False
         platform = detect_platform(points, pose.position, self.config)
         self.last_platform = platform
-        if platform is None:
+        if platform is None or abs(platform.height - self.active_height) < self.config.switch_alpha * self.config.floor_to_ceiling_m:
             return False
         target = self._floor_at(platform.height)
         if target is None:
