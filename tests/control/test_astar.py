@@ -66,3 +66,18 @@ def test_matches_dijkstra_on_a_map_built_graph() -> None:
         assert r.reachable
         assert r.cost == pytest.approx(nx.dijkstra_path_length(nxg, int(a), int(b)), rel=1e-9)
         assert np.sum(np.linalg.norm(np.diff(r.points, axis=0), axis=1)) == pytest.approx(r.cost)
+
+
+def test_the_path_begins_on_the_agents_side_of_a_wall_not_at_the_nearest_node() -> None:
+    g = door_room_graph()  # wall at x in [3.0, 3.1), door at y in [1.5, 2.5)
+    agent, goal = np.array([3.14, 0.6, 0.0]), np.array([5.5, 0.6, 0.0])
+    nearest = g.nearest_node(agent)
+    assert nearest is not None and g.position(nearest)[0] < 3.0  # across the wall, 0.34 m away
+    r = astar(g, agent, goal)
+    assert r.reachable and g.position(r.nodes[0])[0] > 3.1  # east of the wall, with the agent
+    leg = float(np.linalg.norm(r.points[0] - agent))
+    assert leg <= AStarConfig().start_radius_m and leg + r.cost < 2.6  # straight east, not through the door
+    paper = astar(g, agent, goal, AStarConfig(start_radius_m=0.01))  # only the nearest node: the paper's start
+    assert paper.nodes[0] == nearest and paper.cost > 4.0  # west of the wall, round through the door
+    other = astar(g, agent, goal, blocked_starts={r.nodes[0]})
+    assert other.reachable and other.nodes[0] != r.nodes[0] and g.position(other.nodes[0])[0] > 3.1

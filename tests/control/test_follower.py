@@ -74,6 +74,19 @@ def test_collision_triggers_a_replan_avoiding_the_edge() -> None:
     assert f.status is FollowStatus.ARRIVED
 
 
+def test_a_collision_on_the_leg_to_the_first_node_makes_the_replan_begin_elsewhere() -> None:
+    g = door_room_graph()
+    f = PathFollower(g)
+    start = Pose(np.array([1.0, 0.8, 0.0]), 0.0)
+    f.set_goal(GOAL, start)
+    first = f.last_plan.nodes[0] if f.last_plan else -1
+    assert f.next_action(start) is not None
+    assert f.next_action(start, collided=True) is not None  # still at the start: the leg itself hit something
+    assert f.replans == 1 and f.last_plan is not None and f.last_plan.nodes[0] != first
+    drive(start, f.next_action, f.config.motion)
+    assert f.status is FollowStatus.ARRIVED
+
+
 def test_drift_triggers_a_replan() -> None:
     g = door_room_graph()
     f = PathFollower(g)

@@ -147,6 +147,29 @@ def test_stair_nodes_are_kept_and_connect_bottom_to_top() -> None:
     assert graph_of(layer, stair_exempt=False).n_nodes == 0
 
 
+def test_a_wall_beside_the_flight_still_blocks_stair_nodes_and_edges() -> None:
+    """The stair exemption waives the flight's own low steps, not a tall wall along its side:
+    no node within the agent radius of the wall, no edge from the flight through it to the
+    corridor beyond (at the height of the top tread, like the floor above beside a stairwell)."""
+    stairs = staircase()  # y in [0, 1), treads up to z = 0.75
+    wall = slab((0.0, 1.8), (1.0, 1.05), (0.0, 2.0))
+    corridor = slab((0.0, 1.8), (1.05, 2.0), (0.75, 0.75 + V))
+    layer = GeometricLayer(
+        V, 0, 0.0, nav_points=np.concatenate([stairs.nav_points, corridor]),
+        obstacle_points=np.concatenate([stairs.obstacle_points, wall]), stair_points=stairs.stair_points,
+    )  # fmt: skip
+    g = graph_of(layer)
+    pos = g.positions[g.node_ids()]
+    on_flight = pos[:, 1] < 1.0
+    assert on_flight.any() and (pos[~on_flight, 1] > 1.05).any()
+    assert (1.0 - pos[on_flight, 1] > GraphConfig().agent_radius_m).all()  # clear of the wall
+    e = g.edges()
+    crossing = (g.positions[e[:, 0], 1] < 1.0) != (g.positions[e[:, 1], 1] < 1.0)
+    assert not crossing.any()
+    z = g.positions[g.node_ids()[on_flight], 2]
+    assert z.min() < 0.1 and z.max() > 0.7  # the steps themselves are still exempt, bottom to top
+
+
 def test_the_staircase_joins_two_floors() -> None:
     """Floor 0 holds the hall and the flight (treads 0.15 m apart up to z = 0.75); floor 1
     only the landing at z = 0.9 beyond the top tread, with no stair voxels of its own."""

@@ -27,10 +27,13 @@ class AStarConfig:
     """A* over the waypoint graph (exact; the authors' 100-pop cap is deliberately absent)."""
 
     max_start_snap_m: float = 1.5  # the start needs a graph node this close (3D)
+    start_radius_m: float = 1.0  # the path may begin at any node this close whose straight leg is free ...
+    start_clearance_m: float = 0.1  # ... of obstacles this close (the agent may stand near a wall)
     max_goal_snap_m: float | None = None  # ... and the goal a reachable one (None: any distance)
 
     def __post_init__(self) -> None:
-        _positive("AStarConfig", max_start_snap_m=self.max_start_snap_m)
+        _positive("AStarConfig", max_start_snap_m=self.max_start_snap_m, start_radius_m=self.start_radius_m,
+                  start_clearance_m=self.start_clearance_m)
         if self.max_goal_snap_m is not None:
             _positive("AStarConfig", max_goal_snap_m=self.max_goal_snap_m)
 

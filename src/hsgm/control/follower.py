@@ -6,7 +6,8 @@ is reached or cannot be reached (`status` says which). Path points count as reac
 within `waypoint_tolerance_m` (the last one within `goal_tolerance_m`), xy. The
 follower replans from the current pose after a reported collision (avoiding the edge
 it was on, when `block_edge_on_collision`) or when the agent is more than
-`drift_replan_m` from the segment it follows. When the graph changed under the path
+`drift_replan_m` from the segment it follows; a collision on the leg from the agent to
+the path's first node makes the replan begin elsewhere. When the graph changed under the path
 (a node moved or vanished, an edge failed its re-test) it replans too; those replans
 do not count toward `max_replans`.
 """
@@ -60,6 +61,7 @@ class PathFollower:
         self._i = 0  # index of the path point being approached
         self._prev = np.zeros(3)  # where the current segment starts
         self._blocked: set[tuple[int, int]] = set()
+        self._blocked_starts: set[int] = set()
         self._graph_version = -1
 
     @property
@@ -82,6 +84,7 @@ class PathFollower:
         self._goal = np.asarray(goal_xyz, dtype=np.float64).reshape(3).copy()
         self.replans = 0
         self._blocked.clear()
+        self._blocked_starts.clear()
         return self._plan(pose)
 
     def next_action(self, pose: Pose, collided: bool = False) -> Action | None:
@@ -114,9 +117,10 @@ class PathFollower:
     # ----------------------------------------------------------------- internals
     def _plan(self, pose: Pose) -> AStarResult:
         goal = self._goal if self._goal is not None else pose.position
-        result = astar(self.graph, pose.position, goal, self.astar_config, self._blocked)
-        if not result.reachable and self._blocked:
+        result = astar(self.graph, pose.position, goal, self.astar_config, self._blocked, self._blocked_starts)
+        if not result.reachable and (self._blocked or self._blocked_starts):
             self._blocked.clear()  # the blocked edges were the only way: try them again
+            self._blocked_starts.clear()
             result = astar(self.graph, pose.position, goal, self.astar_config)
         self.last_plan = result
         self._graph_version = self.graph.version
@@ -172,6 +176,9 @@ class PathFollower:
         return True
 
     def _block_current_edge(self) -> None:
-        if not self.config.block_edge_on_collision or not 0 < self._i < len(self._nodes):
+        if not self.config.block_edge_on_collision or not self._i < len(self._nodes):
             return
-        self._blocked.add(edge_key(self._nodes[self._i - 1], self._nodes[self._i]))
+        if self._i == 0:  # the agent's own leg to the first node
+            self._blocked_starts.add(self._nodes[0])
+        else:
+            self._blocked.add(edge_key(self._nodes[self._i - 1], self._nodes[self._i]))

@@ -235,7 +235,7 @@ def segments_clear(
     Every interior sample (every `edge_sample_m`) needs a navigable voxel within
     `support_radius_m` (xy) and `support_dz_m` (height) in some index, and no obstacle
     voxel within `edge_clearance_m` (xy) in [z - cylinder_below_m, z + agent_height_m]
-    in any index, unless (`stair_exempt`) a stair voxel lies in that cylinder.
+    in any index (see `cylinders_blocked` for the stairs).
     """
     indexes = [index] if isinstance(index, FloorIndex) else list(index)
     n_edges = len(p)
@@ -253,22 +253,44 @@ def segments_clear(
         todo = np.flatnonzero(~supported)
         supported[todo] = ix.nav.any_in_cylinders(s[todo], cfg.support_radius_m, cfg.support_dz_m, cfg.support_dz_m)
     rest = np.flatnonzero(supported)
-    r, below, h = cfg.edge_clearance_m, cfg.cylinder_below_m, cfg.agent_height_m
-    blocked = np.zeros(len(rest), dtype=bool)
-    for ix in indexes:
-        todo = np.flatnonzero(~blocked)
-        blocked[todo] = ix.obstacles.any_in_cylinders(s[rest[todo]], r, below, h)
-    if cfg.stair_exempt and blocked.any():
-        b = np.flatnonzero(blocked)
-        on_stairs = np.zeros(len(b), dtype=bool)
-        for ix in indexes:
-            if ix.stairs.n_points:
-                todo = np.flatnonzero(~on_stairs)
-                on_stairs[todo] = ix.stairs.any_in_cylinders(s[rest[b[todo]]], r, below, h)
-        blocked[b[on_stairs]] = False
+    blocked = cylinders_blocked(indexes, s[rest], cfg.edge_clearance_m, cfg)
     bad = ~supported
     bad[rest[blocked]] = True
     return np.bincount(eid[bad], minlength=n_edges) == 0
+
+
+def cylinders_blocked(
+    index: FloorIndex | Sequence[FloorIndex], centers: FloatArray, radius: float, cfg: GraphConfig
+) -> np.ndarray:
+    """Does an obstacle voxel of any index lie in the agent cylinder at each centre (M, 3)? bool (M,).
+
+    The cylinder spans `radius` (xy) and [z - cylinder_below_m, z + agent_height_m]. With
+    `stair_exempt` (paper isValid), a cylinder touching stair voxels ignores the obstacle
+    voxels less than `stair_step_m` above its centre -- the flight's own steps, wherever the
+    detector missed them -- but walls, railings and the edge of the floor above still block it.
+    """
+    indexes = [index] if isinstance(index, FloorIndex) else list(index)
+    c = np.asarray(centers, dtype=np.float64).reshape(-1, 3)
+    below, h = cfg.cylinder_below_m, cfg.agent_height_m
+    blocked = np.zeros(len(c), dtype=bool)
+    for ix in indexes:
+        todo = np.flatnonzero(~blocked)
+        blocked[todo] = ix.obstacles.any_in_cylinders(c[todo], radius, below, h)
+    if not cfg.stair_exempt or not blocked.any():
+        return blocked
+    b = np.flatnonzero(blocked)
+    on_stairs = np.zeros(len(b), dtype=bool)
+    for ix in indexes:
+        if ix.stairs.n_points:
+            todo = np.flatnonzero(~on_stairs)
+            on_stairs[todo] = ix.stairs.any_in_cylinders(c[b[todo]], radius, below, h)
+    b = b[on_stairs]
+    high = np.zeros(len(b), dtype=bool)
+    for ix in indexes:
+        todo = np.flatnonzero(~high)
+        high[todo] = ix.obstacles.any_in_cylinders(c[b[todo]], radius, -cfg.stair_step_m, h)
+    blocked[b] = high
+    return blocked
 
 
 def cell_keys(points: FloatArray, cell_m: float, floor_index: int) -> np.ndarray:

@@ -34,7 +34,8 @@ class GraphConfig:
     agent_radius_m: float = 0.2  # cylinder radius of the node check (paper r)
     agent_height_m: float = 1.2  # cylinder height above the node (paper h)
     cylinder_below_m: float = 0.05  # the cylinder starts this far below the node (surface voxel)
-    stair_exempt: bool = True  # paper isValid: a cylinder touching stair voxels is always valid
+    stair_exempt: bool = True  # paper isValid: a cylinder touching stair voxels ignores low obstacles ...
+    stair_step_m: float = 0.4  # ... those less than this above its centre (steps; walls still block)
     max_edge_m: float = 1.0  # longest edge (paper)
     max_edge_dz_m: float = 0.3  # largest height change of an edge (paper)
     edge_sample_m: float = 0.1  # spacing of the samples interpolated along an edge
@@ -47,6 +48,7 @@ class GraphConfig:
             "GraphConfig",
             node_voxel_m=self.node_voxel_m,
             agent_radius_m=self.agent_radius_m,
+            stair_step_m=self.stair_step_m,
             agent_height_m=self.agent_height_m,
             max_edge_m=self.max_edge_m,
             edge_sample_m=self.edge_sample_m,

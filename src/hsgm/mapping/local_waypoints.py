@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from hsgm.mapping.cylinder_index import FloorIndex, cell_keys, cell_representatives, crop_layer
+from hsgm.mapping.cylinder_index import FloorIndex, cell_keys, cell_representatives, crop_layer, cylinders_blocked
 from hsgm.mapping.decision_config import LocalWaypointConfig
 from hsgm.mapping.layers import GeometricLayer, SemanticLayer, Waypoint
 from hsgm.mapping.waypoint_graph import WaypointGraph
@@ -78,13 +78,7 @@ def _local_index(layer: GeometricLayer, agent: Pose, cfg: LocalWaypointConfig, g
 
 
 def _cylinder_ok(cand: FloatArray, index: FloorIndex, graph: WaypointGraph) -> np.ndarray:
-    g = graph.config
-    r, below, h = g.agent_radius_m, g.cylinder_below_m, g.agent_height_m
-    blocked = index.obstacles.any_in_cylinders(cand, r, below, h)
-    if g.stair_exempt and blocked.any():
-        b = np.flatnonzero(blocked)
-        blocked[b] = ~index.stairs.any_in_cylinders(cand[b], r, below, h)
-    return ~blocked
+    return ~cylinders_blocked(index, cand, graph.config.agent_radius_m, graph.config)
 
 
 def _agent_distance_ok(cand: FloatArray, agent: Pose, cfg: LocalWaypointConfig) -> np.ndarray:

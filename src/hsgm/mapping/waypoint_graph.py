@@ -8,13 +8,14 @@ Nodes. The floor's navigable voxels are grouped in cubic cells of
 node. The node is the navigable voxel nearest (xy) to the cell's centroid, so it
 lies on observed floor. It is kept if no obstacle voxel centre lies in the closed
 cylinder of radius `agent_radius_m` spanning [z - cylinder_below_m, z +
-agent_height_m], or (paper isValid, `stair_exempt`) if a stair voxel lies in it.
+agent_height_m]; near stairs (paper isValid, `stair_exempt`) only obstacle voxels
+`stair_step_m` above z count (see `cylinder_index.cylinders_blocked`).
 
 Edges. Nodes i, j are joined when |p_i - p_j| <= max_edge_m, |dz| <= max_edge_dz_m
 and every interior sample of the segment (every `edge_sample_m`, heights
 interpolated) is (a) supported: a navigable voxel within `support_radius_m` in xy and
 `support_dz_m` in height, and (b) clear: no obstacle voxel within `edge_clearance_m`
-in xy in [z - cylinder_below_m, z + agent_height_m] unless a stair voxel is there too
+in xy in [z - cylinder_below_m, z + agent_height_m], with the same stair rule
 (see `cylinder_index.segments_clear`). Nodes of one floor are tested against that
 floor's latest layer; nodes of two floors (where at least one is a stair node: the
 staircase is where floors meet) against both floors' latest layers (support in
@@ -31,7 +32,7 @@ from __future__ import annotations
 
 import itertools
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -45,6 +46,7 @@ from hsgm.mapping.cylinder_index import (
     cell_keys,
     cell_representatives,
     crop_layer,
+    cylinders_blocked,
     pairs_between,
     segments_clear,
 )
@@ -243,6 +245,31 @@ class WaypointGraph:
         q = np.asarray(b, dtype=np.float64).reshape(1, 3)
         return bool(segments_clear(p, q, index, self.config)[0])
 
+    def nodes_within(self, xyz: FloatArray, radius_m: float) -> np.ndarray:
+        """Ids of the nodes within `radius_m` (3D) of `xyz`, nearest first."""
+        ids = self.node_ids()
+        if len(ids) == 0:
+            return ids
+        p = np.asarray(xyz, dtype=np.float64).reshape(3)
+        k = np.asarray(self._node_tree().query_ball_point(p, radius_m), dtype=np.int64)
+        found = ids[k]
+        return found[np.argsort(np.linalg.norm(self._pos[found] - p, axis=1), kind="stable")]
+
+    def legs_free(self, origin: FloatArray, nodes: np.ndarray, clearance_m: float) -> np.ndarray:
+        """Does the straight leg origin (3,) -> each node pass the edge test on the node's floor,
+        with `clearance_m` instead of `edge_clearance_m`? bool (N,); False on a floor never seen."""
+        nodes = np.asarray(nodes, dtype=np.int64)
+        free = np.zeros(len(nodes), dtype=bool)
+        cfg = replace(self.config, edge_clearance_m=clearance_m)
+        p = np.asarray(origin, dtype=np.float64).reshape(1, 3)
+        floors = self._floor[nodes]
+        for f in np.unique(floors):
+            index = self.floor_index(int(f))
+            if index is not None:
+                k = np.flatnonzero(floors == f)
+                free[k] = segments_clear(np.repeat(p, len(k), axis=0), self._pos[nodes[k]], index, cfg)
+        return free
+
     def to_networkx(self) -> networkx.Graph:
         """A networkx copy for debugging and plots (not for the hot path)."""
         import networkx as nx
@@ -419,9 +446,8 @@ class WaypointGraph:
         min_count = max(1, int(np.ceil(cfg.min_cell_fill * (cfg.node_voxel_m / layer.voxel_size) ** 2)))
         cell_ids, reps = cell_representatives(nav, keys, min_count)
         r, below, h = cfg.agent_radius_m, cfg.cylinder_below_m, cfg.agent_height_m
-        blocked = index.obstacles.any_in_cylinders(reps, r, below, h)
+        valid = ~cylinders_blocked(index, reps, r, cfg)
         stair = index.stairs.any_in_cylinders(reps, r, below, h)
-        valid = ~blocked | (stair & cfg.stair_exempt)
         return cell_ids[valid], reps[valid], stair[valid]
 
     def _add_node(self, key: int, pos: FloatArray, floor: int, stair: bool) -> int:
