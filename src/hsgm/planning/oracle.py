@@ -2,7 +2,8 @@
 
 It reads the episode's reference path (or goal) from the context, picks the local waypoint
 that best advances along that path (progress by arc length, penalised by lateral offset) and
-STOPs at the goal. World frame, metres.
+STOPs at the goal. Near the goal, the walk over the mapped floor decides instead (a waypoint
+behind the wall of the goal's room is close in a straight line only). World frame, metres.
 """
 
 from __future__ import annotations
@@ -14,6 +15,7 @@ import numpy as np
 
 from hsgm.errors import PlannerError
 from hsgm.planning.context import AROUND, LEFT, RIGHT, STOP, Decision, DecisionContext, PlannerAction
+from hsgm.planning.frontier import frontier_map
 from hsgm.planning.stall import StallWatch
 from hsgm.planning.subtasks import Subtask
 from hsgm.types import FloatArray
@@ -28,6 +30,7 @@ class OracleConfig:
     z_weight: float = 2.0  # height differences count this much more (other floor = far)
     min_progress_m: float = 0.2  # a waypoint must advance this much to be worth taking
     patience: int = 4  # decisions without beating the best distance left before settling
+    near_goal_m: float = 1.5  # this close (straight line) to the goal, the walk to it decides
 
 
 def _project(path: FloatArray, points: FloatArray, z_weight: float) -> tuple[FloatArray, FloatArray]:
@@ -100,25 +103,43 @@ class OraclePlanner:
         total = float(np.sum(np.linalg.norm(np.diff(path * scale, axis=0), axis=1)))
         arc0, lat0 = _project(path, ctx.pose.position, cfg.z_weight)
         here = total - arc0[0] + cfg.lateral_weight * lat0[0]
-        if self._watch.update(ctx.episode_id, here) and to_goal <= ctx.goal_radius * 0.5:
-            return STOP, f"no progress for {cfg.patience} decisions; goal {to_goal:.2f} m away"
         pos = ctx.waypoint_positions()
+        walk = self._walk_to_goal(ctx, goal, np.vstack([ctx.pose.position, pos]), scale)
+        to_goal = float(walk[0]) if np.isfinite(walk[0]) else to_goal  # the walk, where the map knows it
+        close = to_goal <= ctx.goal_radius * 0.5
+        if self._watch.update(ctx.episode_id, here) and close:
+            return STOP, f"no progress for {cfg.patience} decisions; goal {to_goal:.2f} m away"
         if len(pos) == 0:
             return self._turn_toward(ctx, path, arc0[0]) or LEFT, "no waypoints: turning"
         arc, lat = _project(path, pos, cfg.z_weight)
         remaining = total - arc + cfg.lateral_weight * lat
-        # near the goal, direct distance decides (the path's end may be off the waypoint grid)
-        direct = np.linalg.norm((pos - goal) * scale, axis=1)
-        remaining = np.minimum(remaining, np.where(direct < 1.5, direct, np.inf))
+        # near the goal the walk to it decides (the path's end may be off the waypoint grid)
+        remaining = np.minimum(remaining, walk[1:])
         i = int(np.argmin(remaining))
         if remaining[i] > here - cfg.min_progress_m:
-            if to_goal <= ctx.goal_radius * 0.5:
+            if close:
                 return STOP, f"no waypoint gets closer; goal {to_goal:.2f} m away"
             turn = self._turn_toward(ctx, path, arc0[0])
             if turn is not None:
                 return turn, "no waypoint advances: turning toward the path"
         k = ctx.waypoints[i].id
         return PlannerAction.to_waypoint(k), f"waypoint {k}: {remaining[i]:.1f} m left on the path"
+
+    def _walk_to_goal(self, ctx: DecisionContext, goal: FloatArray, points: FloatArray, scale: FloatArray) -> FloatArray:
+        """(K,) walking distance (m) over the mapped floor from each point to the goal, for points
+        within `near_goal_m` of it (straight line, z weighted); inf elsewhere, or everywhere when
+        the goal is not on the mapped floor (it may lie behind a wall: progress along the path decides)."""
+        direct = np.linalg.norm((points - goal) * scale, axis=1)
+        near = direct < self.config.near_goal_m
+        out = np.full(len(points), np.inf)
+        if not near.any():
+            return out
+        fm = frontier_map(ctx.geometric) if ctx.geometric is not None else None
+        field = None if fm is None else fm.walk_to_box(goal, np.zeros(3), fm.cell_m)
+        if fm is None or field is None:  # the goal's surroundings are not mapped: the path decides
+            return out
+        out[near] = fm.lookup(field, points[near]) + np.abs(points[near, 2] - goal[2]) * scale[2]
+        return out
 
     def _turn_toward(self, ctx: DecisionContext, path: FloatArray, arc: float) -> PlannerAction | None:
         """LEFT / RIGHT / AROUND toward the path ~1.5 m ahead; None when it is already ahead."""
