@@ -170,3 +170,31 @@ def test_bad_config_raises() -> None:
         GeometricConfig(pixel_stride=0)
     with pytest.raises(ConfigError):
         GeometricConfig(min_depth_m=5.0, max_depth_m=4.0)
+
+
+def _grid_points(x: tuple[float, float], y: tuple[float, float], z: tuple[float, float], step: float = 0.025) -> np.ndarray:
+    axes = [np.arange(lo + step / 2, hi, step) if hi - lo > step else np.array([(lo + hi) / 2]) for lo, hi in (x, y, z)]
+    return np.stack([a.ravel() for a in np.meshgrid(*axes, indexing="ij")], axis=1)
+
+
+def test_a_wall_along_a_flight_stays_an_obstacle_while_the_steps_become_stairs() -> None:
+    """Eight 0.2 m steps with 0.4 m treads rise along +x from x = 1 (y in [0, 0.9)); a wall
+    2 m high stands along their side (y in [0.9, 1.0): in the flight's 0.2 m clustering
+    cells), its top seen from above."""
+    up, tilted, plain = [], [], []
+    up.append(_grid_points((0.0, 1.0), (-1.0, 1.0), (0.0, 0.01)))  # the floor before the flight
+    for s in range(8):
+        x0, z = 1.0 + 0.4 * s, 0.2 * (s + 1)
+        up.append(_grid_points((x0, x0 + 0.4), (0.0, 0.9), (z - 0.01, z)))  # tread
+        tilted.append(_grid_points((x0, x0 + 0.03), (0.0, 0.9), (z - 0.2, z)))  # riser and nosing
+    plain.append(_grid_points((1.0, 4.2), (0.9, 1.0), (0.0, 2.0), step=0.05))  # the wall's face
+    up.append(_grid_points((1.0, 4.2), (0.9, 1.0), (1.99, 2.0)))  # ... and its top
+    parts = [(p, UP_FACING) for p in up] + [(p, np.uint8(2)) for p in tilted] + [(p, np.uint8(0)) for p in plain]
+    pts = np.concatenate([p for p, _ in parts])
+    flags = np.concatenate([np.full(len(p), f, dtype=np.uint8) for p, f in parts])
+    gm = GeometricMap(0, 0.0, GeometricConfig())
+    gm.integrate(PointBatch(pts, np.zeros((len(pts), 3), dtype=np.uint8), flags))
+    treads = gm.classes_at(np.array([[1.0 + 0.4 * s + 0.2, 0.5] for s in range(1, 8)]))
+    assert (treads == CellClass.STAIR).mean() >= 0.8  # the steps (above the obstacle band's floor) are stairs
+    wall = gm.classes_at(np.array([[x, 0.95] for x in np.arange(1.2, 4.2, 0.2)]))
+    assert (wall == CellClass.OBSTACLE).all()

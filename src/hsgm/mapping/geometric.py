@@ -8,7 +8,9 @@ World frame z-up, metres. Heights are taken relative to the floor surface z = h:
 - a column (the voxels above one 5 cm xy cell) is NAVIGABLE when it has a
   floor-level voxel and no obstacle voxel, OBSTACLE when it has an obstacle voxel,
   STAIR when it lies in a detected staircase (stairs.py) -- stairs join the
-  navigable set and leave the obstacle set, as the paper's P_nav = P_nav_init u P_stair.
+  navigable set and leave the obstacle set, as the paper's P_nav = P_nav_init u P_stair --
+  unless its obstacle voxels reach more than a riser (`max_riser_m`) below its top
+  surface: that is a wall beside the flight, not a step, and stays OBSTACLE.
 - denoising: an obstacle column holding a single voxel with no obstacle neighbour
   column, and a navigable column with no navigable neighbour, are dropped.
 
@@ -224,7 +226,12 @@ class GeometricMap:
         nav = floor & ~obst
         if self.config.remove_isolated:
             nav &= _neighbours(nav) > 0
-        stair = g["stair"][box] & ((g["up_top"][box] != NO_MAX) | (g["tilt_n"][box] > 0))
+        up_top = g["up_top"][box]
+        stair = g["stair"][box] & ((up_top != NO_MAX) | (g["tilt_n"][box] > 0))
+        # a step's obstacle voxels (its riser) lie within a riser of its tread; a wall's reach far lower
+        riser = round(self.stairs.max_riser_m / self.config.voxel_size_m)
+        step_like = (up_top != NO_MAX) & (g["obst_lo"][box].astype(np.int32) >= up_top.astype(np.int32) - riser)
+        stair &= ~obst | step_like
         out = np.zeros(floor.shape, dtype=np.uint8)
         out[nav] = CellClass.NAVIGABLE
         out[obst] = CellClass.OBSTACLE
