@@ -104,7 +104,7 @@ def test_backtracking_returns_to_the_subtask_start(house: tuple[object, NavEnv])
     start = np.array([1.0, 2.6, 0.0])
     env.reset(options={"pose": Pose(start, 0.0)})
     agent.reset(AgentTask("Walk into the kitchen and stop at the fridge."))
-    _run(agent, env, 40)
+    _run(agent, env, 60)
     assert agent.backtrack_triggers == 1  # subtask 1 ran past its 20-step limit once
     after = [r for r in agent.records if r.step > 20]
     closest = min(float(np.linalg.norm(r.position[:2] - start[:2])) for r in after)

@@ -127,3 +127,20 @@ def test_config_is_checked() -> None:
         LocalWaypointConfig(min_agent_m=3.0, max_agent_m=1.0)
     with pytest.raises(ConfigError):
         LocalWaypointConfig(semantic="maybe")  # type: ignore[arg-type]
+
+
+def test_a_cell_whose_middle_is_blocked_still_offers_a_waypoint() -> None:
+    """A 0.1 m post stands in the middle of the 1 m cell [3, 4) x [4, 5): the point nearest the
+    cell's centroid is beside the post and fails the filters, but the rest of the cell is open
+    floor, so the cell still gets a waypoint, clear of the post."""
+    layer = split_room()
+    post = wall((3.45, 3.55), (4.45, 4.55))
+    layer = replace(layer, nav_points=without(layer.nav_points, (3.45, 3.55), (4.45, 4.55)),
+                    obstacle_points=np.concatenate([layer.obstacle_points, post]))
+    g = WaypointGraph()
+    g.update(layer)
+    agent = Pose(np.array([2.0, 2.5, 0.0]), np.pi / 4)  # the cell lies ~2 m ahead, left of the heading
+    wps = local_waypoints(layer.nav_points, layer, agent, g, config=LocalWaypointConfig(max_waypoints=None))
+    in_cell = [w.position for w in wps if 3.0 <= w.position[0] < 4.0 and 4.0 <= w.position[1] < 5.0]
+    assert len(in_cell) == 1
+    assert obstacle_distance(in_cell[0], post) >= LocalWaypointConfig().min_obstacle_m

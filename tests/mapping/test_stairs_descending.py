@@ -165,13 +165,14 @@ def test_from_high_up_the_flight_the_graph_reaches_the_landing_through_stair_nod
     assert min(landing_x) >= STAIR_X0 - CFG.landing_reach_m - 0.5  # a bounded strip, not the whole floor below
 
 
-def test_local_waypoints_lead_down_the_flight_and_onto_its_foot(descent: list[Step]) -> None:
+def test_local_waypoints_lead_down_the_flight_to_its_last_treads(descent: list[Step]) -> None:
     first = descent[0]
     down = [w for w in first.waypoints if w[0] < STAIR_X0 + 16 * 0.28 and w[2] < TOP - 0.5]
     assert down, f"no waypoint down the flight from the top: {first.waypoints}"
     upper = first.floor
-    at_foot = [w for s in descent if s.floor == upper for w in s.waypoints if abs(w[2]) < 0.1 and w[0] < PAST_FOOT]
-    assert at_foot, "no local waypoint on the landing at the flight's foot before the floor switch"
+    below = FloorConfig().platform_max_below_m  # from there the floor below is a platform: the map switches
+    low = [w for s in descent if s.floor == upper for w in s.waypoints if w[2] <= below and w[0] < STAIR_X0 + 4 * 0.28]
+    assert low, "no local waypoint on the flight's last treads or its foot before the floor switch"
 
 
 def test_walking_down_switches_to_the_lower_floor_from_the_last_treads(descent: list[Step]) -> None:

@@ -1,7 +1,7 @@
 """Local waypoints A_curr: the numbered candidates the planner chooses from (paper Alg. 1).
 
 World frame z-up, metres. From the navigable voxels seen in the current step's views:
-denoise and downsample at `voxel_m` (a cell needs `min_cell_fill` of its area in
+denoise and downsample at half of `voxel_m` (a cell needs `min_cell_fill` of its area in
 voxels; its point is the voxel nearest the cell's centroid), keep points passing the
 graph's cylinder check, then the distance filters (xy distance to the agent, xy
 distance to the nearest obstacle voxel in the agent's height band above the point;
@@ -10,8 +10,11 @@ obstacle near, yet its treads are the only way up; and the part is dropped when 
 point off the stairs passes it: open space far from any wall), an optional bearing filter, the reachability filter (the point's nearest graph node is
 in the agent's connected component), and the semantic filter (objects whose box comes
 within `object_radius_m`: "prefer" keeps those first when capping to
-`max_waypoints`, "require" drops the others). Waypoints are numbered 1..K from left
-to right as the agent sees them (decreasing bearing relative to its heading).
+`max_waypoints`, "require" drops the others). Each `voxel_m` cell then keeps its
+survivor nearest the survivors' centroid: the paper's 1 m spacing, but a cell whose
+middle point fails a filter (a doorway's frame, a post) is not lost. Waypoints are
+numbered 1..K from left to right as the agent sees them (decreasing bearing relative
+to its heading).
 """
 
 from __future__ import annotations
@@ -23,6 +26,8 @@ from hsgm.mapping.decision_config import LocalWaypointConfig
 from hsgm.mapping.layers import GeometricLayer, SemanticLayer, Waypoint
 from hsgm.mapping.waypoint_graph import WaypointGraph
 from hsgm.types import FloatArray, Pose
+
+_SUBCELLS = 2  # the filters run on cells of voxel_m / this; each voxel_m cell then keeps one survivor
 
 
 def local_waypoints(
@@ -43,7 +48,7 @@ def local_waypoints(
     pts = np.asarray(view_nav_points, dtype=np.float64).reshape(-1, 3)
     if len(pts) == 0:
         return ()
-    cand = _downsample(pts, layer, cfg)
+    cand = _downsample(pts, layer, cfg.voxel_m / _SUBCELLS, cfg)
     cand = cand[_agent_distance_ok(cand, agent, cfg) & _bearing_ok(cand, agent, cfg)]
     if len(cand) == 0:
         return ()
@@ -52,7 +57,8 @@ def local_waypoints(
     cand = cand[_obstacle_distance_ok(cand, index, cfg, graph)]
     nodes = graph.nearest_nodes(cand, cfg.node_snap_m)
     keep = _reachable(nodes, agent, graph) if cfg.require_reachable else nodes >= 0
-    cand, nodes = cand[keep], nodes[keep]
+    cand = _one_per_cell(cand[keep], cfg.voxel_m, layer.floor_index)
+    nodes = graph.nearest_nodes(cand, cfg.node_snap_m)
     near = _near_objects(cand, semantic, layer.floor_index, cfg)
     order = _select(cand, near, agent, cfg)
     return tuple(
@@ -61,10 +67,19 @@ def local_waypoints(
     )
 
 
-def _downsample(pts: FloatArray, layer: GeometricLayer, cfg: LocalWaypointConfig) -> FloatArray:
-    keys = cell_keys(pts, cfg.voxel_m, layer.floor_index)
-    fill = cfg.min_cell_fill * (cfg.voxel_m / layer.voxel_size) ** 2
+def _downsample(pts: FloatArray, layer: GeometricLayer, cell_m: float, cfg: LocalWaypointConfig) -> FloatArray:
+    """One point per `cell_m` cell holding at least `min_cell_fill` of its area in voxels."""
+    keys = cell_keys(pts, cell_m, layer.floor_index)
+    fill = cfg.min_cell_fill * (cell_m / layer.voxel_size) ** 2
     _, reps = cell_representatives(pts, keys, max(1, int(np.ceil(fill))))
+    return reps
+
+
+def _one_per_cell(cand: FloatArray, cell_m: float, floor: int) -> FloatArray:
+    """The candidate nearest the centroid of the candidates in each `cell_m` cell."""
+    if len(cand) == 0:
+        return cand
+    _, reps = cell_representatives(cand, cell_keys(cand, cell_m, floor), 1)
     return reps
 
 
