@@ -82,10 +82,14 @@ def astar(
 def start_legs(
     graph: WaypointGraph, start_xyz: FloatArray, config: AStarConfig, blocked_starts: Collection[int] = ()
 ) -> dict[int, float]:
-    """Candidate first nodes -> length of the straight leg to them (m), nearest first: those within
-    `start_radius_m` with a free leg, else the nearest node within `max_start_snap_m`; {} if none."""
+    """Candidate first nodes -> length of the straight leg to them (m), nearest first: the nodes
+    within `start_radius_m` with a free leg, else the nearest node within `max_start_snap_m`;
+    {} if none. All lie in the nearest node's connected component, the one the local waypoints'
+    reachability filter reads, so every waypoint offered has a path."""
     p = np.asarray(start_xyz, dtype=np.float64).reshape(3)
     near = graph.nodes_within(p, max(config.start_radius_m, config.max_start_snap_m))
+    labels = graph.components()
+    near = near[labels[near] == labels[near[0]]] if len(near) else near
     near = near[~np.isin(near, np.fromiter(blocked_starts, dtype=np.int64))] if blocked_starts else near
     if len(near) == 0:
         return {}
@@ -94,8 +98,6 @@ def start_legs(
     free = np.zeros(len(near), dtype=bool)
     free[close] = graph.legs_free(p, near[close], config.start_clearance_m)
     chosen = np.flatnonzero(free) if free.any() else np.array([0])
-    component = graph.components()[near[chosen[0]]]
-    chosen = chosen[graph.components()[near[chosen]] == component]
     return {int(near[k]): float(dist[k]) for k in chosen}
 
 

@@ -264,10 +264,15 @@ class WaypointGraph:
         p = np.asarray(origin, dtype=np.float64).reshape(1, 3)
         floors = self._floor[nodes]
         for f in np.unique(floors):
-            index = self.floor_index(int(f))
-            if index is not None:
-                k = np.flatnonzero(floors == f)
-                free[k] = segments_clear(np.repeat(p, len(k), axis=0), self._pos[nodes[k]], index, cfg)
+            layer = self._layers.get(int(f))
+            if layer is None:
+                continue
+            k = np.flatnonzero(floors == f)
+            ends = self._pos[nodes[k]]
+            reach = float(np.max(np.linalg.norm(ends[:, :2] - p[0, :2], axis=1)))
+            reach += max(clearance_m, cfg.support_radius_m) + layer.voxel_size
+            index = FloorIndex.build(crop_layer(layer, p[:, :2], reach))  # the legs' surroundings only
+            free[k] = segments_clear(np.repeat(p, len(k), axis=0), ends, index, cfg)
         return free
 
     def to_networkx(self) -> networkx.Graph:
