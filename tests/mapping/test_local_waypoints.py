@@ -6,7 +6,7 @@ from dataclasses import replace
 
 import numpy as np
 import pytest
-from decision_scenes import V, floor_patch, wall, without
+from decision_scenes import V, floor_patch, slab, wall, without
 
 from hsgm.errors import ConfigError
 from hsgm.mapping.decision_config import LocalWaypointConfig
@@ -144,3 +144,23 @@ def test_a_cell_whose_middle_is_blocked_still_offers_a_waypoint() -> None:
     in_cell = [w.position for w in wps if 3.0 <= w.position[0] < 4.0 and 4.0 <= w.position[1] < 5.0]
     assert len(in_cell) == 1
     assert obstacle_distance(in_cell[0], post) >= LocalWaypointConfig().min_obstacle_m
+
+
+def test_a_narrow_stairwell_still_offers_waypoints_up_its_flight() -> None:
+    """Six 0.15 m steps (0.3 m runs) rise along +x between two walls 0.8 m apart: with a
+    0.45 m obstacle band no tread point is far enough from both walls, yet the flight is the
+    only way up, and the agent cylinder (0.2 m) fits its middle."""
+    treads = np.concatenate([slab((0.3 * k, 0.3 * (k + 1)), (0.1, 0.9), (0.15 * k, 0.15 * k + V)) for k in range(6)])
+    walls = np.concatenate([wall((-1.5, 1.8), (0.05, 0.1)), wall((-1.5, 1.8), (0.9, 0.95))])
+    hall = floor_patch((-1.5, 0.0), (0.1, 0.9))
+    layer = GeometricLayer(V, 0, 0.0, nav_points=np.concatenate([hall, treads]), obstacle_points=walls,
+                           stair_points=treads)
+    g = WaypointGraph()
+    g.update(layer)
+    agent = Pose(np.array([-1.0, 0.5, 0.0]), 0.0)  # in the hall, facing up the flight
+    cfg = LocalWaypointConfig(min_obstacle_m=0.45)
+    wps = local_waypoints(layer.nav_points, layer, agent, g, config=cfg)
+    up = [w for w in wps if w.position[2] > 0.3]
+    assert up, "no waypoint on the flight"
+    assert all(obstacle_distance(w.position, walls) >= 0.2 for w in up)  # the agent radius clear of both walls
+    assert not [w for w in wps if w.position[0] < -0.3]  # in the hall (every point nearer a wall) the band holds

@@ -1,20 +1,22 @@
 """Local waypoints A_curr: the numbered candidates the planner chooses from (paper Alg. 1).
 
 World frame z-up, metres. From the navigable voxels seen in the current step's views:
-denoise and downsample at half of `voxel_m` (a cell needs `min_cell_fill` of its area in
-voxels; its point is the voxel nearest the cell's centroid), keep points passing the
-graph's cylinder check, then the distance filters (xy distance to the agent, xy
+denoise and downsample at half of `voxel_m` (a cell needs `min_cell_fill` of its area
+in voxels; its point is the voxel nearest the cell's centroid), keep points passing
+the graph's cylinder check, then the distance filters (xy distance to the agent, xy
 distance to the nearest obstacle voxel in the agent's height band above the point;
-points on stairs skip the "at most max_obstacle_m" part: a flight's open side has no
-obstacle near, yet its treads are the only way up; and the part is dropped when no
-point off the stairs passes it: open space far from any wall), an optional bearing filter, the reachability filter (the point's nearest graph node is
-in the agent's connected component), and the semantic filter (objects whose box comes
-within `object_radius_m`: "prefer" keeps those first when capping to
-`max_waypoints`, "require" drops the others). Each `voxel_m` cell then keeps its
-survivor nearest the survivors' centroid: the paper's 1 m spacing, but a cell whose
-middle point fails a filter (a doorway's frame, a post) is not lost. Waypoints are
-numbered 1..K from left to right as the agent sees them (decreasing bearing relative
-to its heading).
+points on stairs skip both obstacle bands -- a flight's open side has no obstacle
+near, its walls stand a stairwell's width apart, its own steps sit in the band, yet
+its treads are the only way up; the cylinder check keeps them clear of its walls --
+and the "at most" band is dropped when no point off the stairs passes it: open space
+far from any wall), an optional bearing filter, the reachability filter (the point's
+nearest graph node is in the agent's connected component), and the semantic filter
+(objects whose box comes within `object_radius_m`: "prefer" keeps those first when
+capping to `max_waypoints`, "require" drops the others). Each `voxel_m` cell then
+keeps its survivor nearest the survivors' centroid: the paper's 1 m spacing, but a
+cell whose middle point fails a filter (a doorway's frame, a post) is not lost.
+Waypoints are numbered 1..K from left to right as the agent sees them (decreasing
+bearing relative to its heading).
 """
 
 from __future__ import annotations
@@ -110,13 +112,13 @@ def _obstacle_distance_ok(
     g = graph.config
     search = max(cfg.max_obstacle_m or 0.0, cfg.min_obstacle_m or 0.0)
     d_obs = index.obstacles.nearest_in_band(cand, search, g.cylinder_below_m, g.agent_height_m)
-    if cfg.min_obstacle_m is not None:
-        ok &= d_obs >= cfg.min_obstacle_m
+    on_stairs = np.zeros(len(cand), dtype=bool)
+    if index.stairs.n_points:
+        on_stairs = index.stairs.any_in_cylinders(cand, g.agent_radius_m, g.cylinder_below_m, g.agent_height_m)
+    if cfg.min_obstacle_m is not None:  # on a flight its walls are a stairwell's width apart: the cylinder test decides
+        ok &= (d_obs >= cfg.min_obstacle_m) | on_stairs
     if cfg.max_obstacle_m is not None:
         far = d_obs > cfg.max_obstacle_m
-        on_stairs = np.zeros(len(cand), dtype=bool)
-        if far.any() and index.stairs.n_points:
-            on_stairs = index.stairs.any_in_cylinders(cand, g.agent_radius_m, g.cylinder_below_m, g.agent_height_m)
         if (ok & ~far & ~on_stairs).any():  # else open space: no point off the stairs lies near structure
             ok &= ~far | on_stairs
     return ok
