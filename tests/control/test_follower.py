@@ -13,6 +13,7 @@ from hsgm.control.follower import FollowStatus, PathFollower
 from hsgm.control.primitives import apply_action, step_toward, wrap_angle
 from hsgm.control.straight import StraightLineController
 from hsgm.errors import ConfigError
+from hsgm.mapping.waypoint_graph import WaypointGraph
 from hsgm.types import PolarAction, Pose, VlnceAction
 
 START = Pose(np.array([1.0, 0.8, 0.0]), math.pi / 2)  # facing +y, the door is to the east
@@ -85,6 +86,20 @@ def test_a_collision_on_the_leg_to_the_first_node_makes_the_replan_begin_elsewhe
     assert f.replans == 1 and f.last_plan is not None and f.last_plan.nodes[0] != first
     drive(start, f.next_action, f.config.motion)
     assert f.status is FollowStatus.ARRIVED
+
+
+def test_a_goal_off_the_graph_is_walked_to_not_left_at_its_nearest_node() -> None:
+    g = WaypointGraph.from_edges(np.array([[0.0, 0.0, 0.0], [1.0, 0.0, 0.0]]), [(0, 1)])
+    goal = np.array([1.45, 0.0, 0.0])  # 0.45 m past node 1, inside final_leg_m
+    f = PathFollower(g)
+    start = Pose(np.array([0.9, 0.0, 0.0]), 0.0)  # already within goal_tolerance_m of node 1
+    f.set_goal(goal, start)
+    end, _ = drive(start, f.next_action, f.config.motion)
+    assert f.status is FollowStatus.ARRIVED
+    assert np.linalg.norm(end.position[:2] - goal[:2]) <= f.config.goal_tolerance_m
+    far = PathFollower(g)
+    far.set_goal(np.array([2.0, 0.0, 0.0]), start)  # 1 m past the node: beyond final_leg_m, the node ends it
+    assert far.next_action(start) is None and far.status is FollowStatus.ARRIVED
 
 
 def test_drift_triggers_a_replan() -> None:

@@ -65,6 +65,7 @@ class FollowerConfig:
     motion: MotionConfig = MotionConfig()
     waypoint_tolerance_m: float = 0.3  # an intermediate path point is reached this close (xy)
     goal_tolerance_m: float = 0.25  # the last path point is reached this close (xy)
+    final_leg_m: float = 0.75  # a goal this close to its nearest node ends the path itself (else the node does)
     drift_replan_m: float = 0.5  # replan when this far (xy) from the segment being followed
     replan_on_collision: bool = True  # replan when the environment reports a collision
     block_edge_on_collision: bool = True  # ... avoiding the edge that was being followed

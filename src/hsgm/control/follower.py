@@ -3,7 +3,9 @@
 `set_goal` plans with A*; each `next_action(pose, collided)` returns the action that
 moves toward the next path point (see `primitives.step_toward`), or None once the goal
 is reached or cannot be reached (`status` says which). Path points count as reached
-within `waypoint_tolerance_m` (the last one within `goal_tolerance_m`), xy. The
+within `waypoint_tolerance_m` (the last one within `goal_tolerance_m`), xy; the path
+ends at the goal itself when that lies within `final_leg_m` of its nearest node (a
+waypoint 0.4 m away whose node is 0.2 m away must still be walked to). The
 follower replans from the current pose after a reported collision (avoiding the edge
 it was on, when `block_edge_on_collision`) or when the agent is more than
 `drift_replan_m` from the segment it follows; a collision on the leg from the agent to
@@ -130,6 +132,8 @@ class PathFollower:
             return result
         self.status = FollowStatus.FOLLOWING
         self._points, self._nodes = result.points, result.nodes
+        if 0.0 < result.goal_snap_m <= self.config.final_leg_m:
+            self._points = np.vstack([result.points, goal[None]])  # the goal itself, past its nearest node
         self._i = 0
         self._prev = pose.position.copy()
         self._skip_start(pose)
