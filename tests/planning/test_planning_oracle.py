@@ -1,4 +1,4 @@
-"""OraclePlanner: follows the reference path by arc-length progress, stops at the goal."""
+"""OraclePlanner: follows the geodesic (or the reference path by arc-length progress), stops at the goal."""
 
 from __future__ import annotations
 
@@ -69,3 +69,17 @@ def test_oscillating_near_the_goal_settles_with_a_stop() -> None:
     far = make_context("go to the goal", pose=(0.5, 0.0, 0.0), points=[(1.1, 0.0)], reference_path=path,
                        episode_id="far")
     assert all(planner.decide(far).action == WP(1) for _ in range(6))  # 4.5 m away: never settles there
+
+
+def test_the_simulators_geodesic_beats_the_path_projection() -> None:
+    """A wall runs along y = 1 with its door at x = 4: waypoint 2 at (3, 2) lies beside the
+    path's last leg but 5 m of walking from the goal; waypoint 1 at (4, 0.5) leads to the door."""
+    path = np.array([[0.0, 0.0, 0.0], [4.0, 0.0, 0.0], [4.0, 2.0, 0.0], [2.0, 2.0, 0.0]])
+    walk = {(4.0, 0.5): 2.5, (3.0, 2.0): 1.0 + 4.0, (0.0, 0.0): 6.0}
+
+    def geodesic(points: np.ndarray) -> np.ndarray:  # the walls' geodesic, by construction
+        return np.array([walk[(round(float(p[0]), 1), round(float(p[1]), 1))] for p in points])
+
+    wps = [(4.0, 0.5), (3.0, 2.0)]
+    assert decide(points=wps, reference_path=path) == WP(2)  # path scoring: (3, 2) is near the last leg
+    assert decide(points=wps, reference_path=path, goal_distance=geodesic) == WP(1)  # the door

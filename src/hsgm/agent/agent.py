@@ -12,7 +12,7 @@ on habitat-sim or a robot. World frame z-up, metres, radians.
 from __future__ import annotations
 
 import time
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass, replace
 
@@ -53,7 +53,8 @@ from hsgm.types import Action, FloatArray, InstanceMask, Observation, PolarActio
 
 @dataclass(frozen=True)
 class AgentTask:
-    """What an episode asks. `reference_path` / `goal_position` are given to the oracle planner only."""
+    """What an episode asks. `reference_path` / `goal_position` / `goal_distance` are given to the
+    oracle planner only."""
 
     instruction: str
     kind: TaskKind = "vln"
@@ -63,6 +64,7 @@ class AgentTask:
     reference_path: FloatArray | None = None
     goal_position: FloatArray | None = None
     goal_radius: float = 3.0
+    goal_distance: Callable[[FloatArray], FloatArray] | None = None  # the simulator's geodesic to the goal (oracle)
     max_steps: int | None = None  # the episode's step cap, when the evaluator has one (planners may budget by it)
 
     @staticmethod
@@ -362,7 +364,8 @@ class HSGMAgent:
             object_goal=task.object_goal, language=task.language, trajectory=self.history.trajectory,
             subtask_start=self.tracker.anchor(), subtask_steps=self.tracker.steps_in_subtask,
             stop_pending=self.tracker.stop_pending, legal=legal, reference_path=task.reference_path,
-            goal_position=task.goal_position, goal_radius=task.goal_radius, episode_id=task.episode_id,
+            goal_position=task.goal_position, goal_radius=task.goal_radius, goal_distance=task.goal_distance,
+            episode_id=task.episode_id,
             step=len(self.records), max_steps=task.max_steps,
         )
 

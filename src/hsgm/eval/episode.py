@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import time
 import traceback
+from collections.abc import Callable
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
@@ -101,15 +102,28 @@ def _task(episode: Episode, goal_targets: FloatArray, settings: EpisodeSettings,
         if oracle and len(goal_targets):
             best = _objectnav_oracle_goal(loaded, episode, goal_targets)
             extra |= {"goal_position": best, "reference_path": loaded.navmesh.shortest_path(episode.start_position, best),
-                      "goal_radius": settings.objectnav_success_m}
+                      "goal_radius": settings.objectnav_success_m, "goal_distance": _geodesic_to(loaded, best)}
         return AgentTask.objectnav(episode.object_category, **extra)
     if oracle:
         reference = episode.gt_locations if episode.gt_locations is not None else episode.reference_path
-        extra |= {"reference_path": reference, "goal_position": goal_targets[0] if len(goal_targets) else None}
+        goal = goal_targets[0] if len(goal_targets) else None
+        extra |= {"reference_path": reference, "goal_position": goal,
+                  "goal_distance": None if goal is None else _geodesic_to(loaded, goal)}
     text = episode.instruction.text if episode.instruction else ""
     language = episode.instruction.language if episode.instruction else "en-US"
     radius = episode.goals[0].radius if episode.goals else SUCCESS_DISTANCE_M
     return AgentTask(text, kind="vln", language=language, goal_radius=radius, **extra)
+
+
+def _geodesic_to(loaded: LoadedScene, goal: FloatArray) -> Callable[[FloatArray], FloatArray]:
+    """The navmesh's geodesic distance (m) from each of (N, 3) internal points to `goal`; inf where none."""
+    target = np.asarray(goal, dtype=np.float64).copy()
+
+    def distance(points: FloatArray) -> FloatArray:
+        pts = np.asarray(points, dtype=np.float64).reshape(-1, 3)
+        return np.array([loaded.navmesh.geodesic_distance(p, target) for p in pts], dtype=np.float64)
+
+    return distance
 
 
 def _objectnav_oracle_goal(loaded: LoadedScene, episode: Episode, view_points: FloatArray) -> FloatArray:

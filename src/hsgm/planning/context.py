@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import enum
 import re
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Literal, Protocol
 
@@ -122,7 +123,8 @@ def _empty3() -> FloatArray:
 class DecisionContext:
     """Everything a planner may use at one decision (world frame, m, rad).
 
-    `reference_path` / `goal_position` are for the oracle only; other planners ignore them.
+    `reference_path` / `goal_position` / `goal_distance` are for the oracle only; other
+    planners ignore them.
     `legal_actions` defaults to the waypoint ids plus LEFT, RIGHT, AROUND and STOP.
     """
 
@@ -149,6 +151,7 @@ class DecisionContext:
     reference_path: FloatArray | None = None  # oracle only: (N, 3)
     goal_position: FloatArray | None = None  # oracle only: (3,)
     goal_radius: float = 3.0  # oracle only: success radius (m)
+    goal_distance: Callable[[FloatArray], FloatArray] | None = None  # oracle only: (N, 3) -> (N,) geodesic m to the goal
     episode_id: str | None = None
     step: int = 0  # agent steps taken so far in the episode
     max_steps: int | None = None  # the episode's step cap, when known

@@ -1,9 +1,12 @@
 """The oracle planner: a diagnostic upper bound of the map + waypoint + control stack.
 
-It reads the episode's reference path (or goal) from the context, picks the local waypoint
-that best advances along that path (progress by arc length, penalised by lateral offset) and
-STOPs at the goal. Near the goal, the walk over the mapped floor decides instead (a waypoint
-behind the wall of the goal's room is close in a straight line only). World frame, metres.
+It picks the local waypoint that best advances toward the goal and STOPs there. When the
+evaluator gives it the simulator's geodesic distance to the goal (`goal_distance`, as
+habitat's shortest-path follower reads the navmesh), that distance scores the waypoints:
+it knows walls and floors. Otherwise it reads the episode's reference path (or goal):
+progress by arc length along the path, penalised by lateral offset, and near the goal the
+walk over the mapped floor (a waypoint behind the wall of the goal's room is close in a
+straight line only). World frame, metres.
 """
 
 from __future__ import annotations
@@ -104,17 +107,26 @@ class OraclePlanner:
         arc0, lat0 = _project(path, ctx.pose.position, cfg.z_weight)
         here = total - arc0[0] + cfg.lateral_weight * lat0[0]
         pos = ctx.waypoint_positions()
-        walk = self._walk_to_goal(ctx, goal, np.vstack([ctx.pose.position, pos]), scale)
-        to_goal = float(walk[0]) if np.isfinite(walk[0]) else to_goal  # the walk, where the map knows it
+        geodesic = None if ctx.goal_distance is None else ctx.goal_distance(np.vstack([ctx.pose.position, pos]))
+        if geodesic is not None and np.isfinite(geodesic[0]):
+            here = to_goal = float(geodesic[0])
+            walk = np.full(len(pos) + 1, np.inf)
+        else:
+            geodesic = None
+            walk = self._walk_to_goal(ctx, goal, np.vstack([ctx.pose.position, pos]), scale)
+            to_goal = float(walk[0]) if np.isfinite(walk[0]) else to_goal  # the walk, where the map knows it
         close = to_goal <= ctx.goal_radius * 0.5
         if self._watch.update(ctx.episode_id, here) and close:
             return STOP, f"no progress for {cfg.patience} decisions; goal {to_goal:.2f} m away"
         if len(pos) == 0:
             return self._turn_toward(ctx, path, arc0[0]) or LEFT, "no waypoints: turning"
-        arc, lat = _project(path, pos, cfg.z_weight)
-        remaining = total - arc + cfg.lateral_weight * lat
-        # near the goal the walk to it decides (the path's end may be off the waypoint grid)
-        remaining = np.minimum(remaining, walk[1:])
+        if geodesic is not None:  # the simulator's shortest path to the goal: walls and floors included
+            remaining = np.asarray(geodesic[1:], dtype=np.float64)
+        else:
+            arc, lat = _project(path, pos, cfg.z_weight)
+            remaining = total - arc + cfg.lateral_weight * lat
+            # near the goal the walk to it decides (the path's end may be off the waypoint grid)
+            remaining = np.minimum(remaining, walk[1:])
         i = int(np.argmin(remaining))
         if remaining[i] > here - cfg.min_progress_m:
             if close:
