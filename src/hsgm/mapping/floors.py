@@ -64,7 +64,8 @@ def detect_platform(points: PointArray, feet: FloatArray, cfg: FloorConfig) -> P
         return None
     z0 = feet[2] - cfg.platform_max_below_m
     bins = np.floor((p[:, 2] - z0) / cfg.platform_inlier_m).astype(np.int64)
-    mode = _widest_band(p, bins, feet)
+    cells = _area_cells(p, feet)
+    mode = _widest_band(cells, bins)
     seed = np.abs(p[:, 2] - (z0 + (mode + 0.5) * cfg.platform_inlier_m)) <= cfg.platform_inlier_m
     if seed.sum() < 3:
         return None
@@ -74,19 +75,23 @@ def detect_platform(points: PointArray, feet: FloatArray, cfg: FloorConfig) -> P
     if abs(normal[2]) < cfg.platform_min_nz:
         return None
     inl = np.abs((p - centre) @ normal) <= cfg.platform_inlier_m
-    ij = np.floor((p[inl, :2] - feet[:2]) / _AREA_CELL_M).astype(np.int64) + (1 << 20)
-    area = len(np.unique(ij[:, 0] << 21 | ij[:, 1])) * _AREA_CELL_M**2
+    area = len(np.unique(cells[inl])) * _AREA_CELL_M**2
     height = float(centre[2] - (normal[0] * (feet[0] - centre[0]) + normal[1] * (feet[1] - centre[1])) / normal[2])
     if area < cfg.platform_min_area_m2 or not -cfg.platform_max_below_m <= height - feet[2] <= cfg.platform_max_offset_m:
         return None
     return Platform(height, normal, float(area), int(inl.sum()))
 
 
-def _widest_band(p: FloatArray, bins: npt.NDArray[np.int64], feet: FloatArray) -> int:
+def _area_cells(p: FloatArray, feet: FloatArray) -> npt.NDArray[np.int64]:
+    """(N,) key of the 5 cm xy cell of each point (counted to measure areas)."""
+    ij = np.floor((p[:, :2] - feet[:2]) / _AREA_CELL_M).astype(np.int64) + (1 << 20)
+    return np.asarray((ij[:, 0] << 21) | ij[:, 1])
+
+
+def _widest_band(cells: npt.NDArray[np.int64], bins: npt.NDArray[np.int64]) -> int:
     """The height bin whose points cover the most distinct 5 cm cells (area, not point count:
     the tread under the camera gets far more pixels per square metre than the floor beyond)."""
-    ij = np.floor((p[:, :2] - feet[:2]) / _AREA_CELL_M).astype(np.int64) + (1 << 20)
-    keys = np.unique((bins << 42) | (ij[:, 0] << 21) | ij[:, 1])
+    keys = np.unique((bins << 42) | cells)
     return int(np.argmax(np.bincount(keys >> 42)))
 
 
