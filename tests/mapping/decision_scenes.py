@@ -9,6 +9,7 @@ import itertools
 
 import numpy as np
 
+from hsgm.mapping.columns import NO_MAX
 from hsgm.mapping.layers import GeometricLayer
 from hsgm.types import FloatArray
 
@@ -127,3 +128,23 @@ def house_path(step: float = 0.25) -> FloatArray:
         pts.extend(a + (b - a) * (k / n) for k in range(1, n + 1))
     xy = np.asarray(pts)
     return np.column_stack([xy, np.zeros(len(xy))])
+
+
+def flight_grid(
+    shape: tuple[int, int], row0: int, k0: int, steps: int = 8, run: int = 8, rise: int = 4, skip: tuple[int, ...] = ()
+) -> tuple[np.ndarray, np.ndarray]:
+    """Column-grid input of `stair_cells` for a flight rising along +i from row `row0`, columns
+    30..39: tilted voxels (i, j, k) on each step's riser (from k0 + s * rise up to its tread) and
+    nosing, and the up-facing top of every tread column (`up_top`, NO_MAX elsewhere). The risers
+    of the steps in `skip` were not seen; their treads were."""
+    up_top = np.full(shape, NO_MAX, dtype=np.int16)
+    tilt = []
+    for s in range(steps):
+        i0 = row0 + s * run
+        up_top[i0 : i0 + run, 30:40] = k0 + (s + 1) * rise
+        if s in skip:
+            continue
+        for j in range(30, 40):
+            tilt += [(i0, j, k0 + k) for k in range(s * rise, (s + 1) * rise + 1)]
+            tilt.append((i0 + 1, j, k0 + (s + 1) * rise))
+    return np.array(tilt, dtype=np.int64), up_top

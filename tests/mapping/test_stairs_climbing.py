@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
-from decision_scenes import V, floor_patch
+from decision_scenes import V, flight_grid, floor_patch
 
 from hsgm.mapping.columns import NO_MAX
 from hsgm.mapping.config import StairConfig
@@ -18,19 +18,8 @@ RUN, RISE = 8, 4  # 0.4 m treads (two 0.2 m cells, one of them with no tilted vo
 
 
 def _flight(steps: int = 8, skip: tuple[int, ...] = (), k0: int = 0) -> tuple[np.ndarray, np.ndarray]:
-    """Tilted voxels on the risers (and the nosing) of a flight rising along +i, 10 columns wide,
-    and the up-facing tops of every column (the treads); risers in `skip` were not seen."""
-    up_top = np.full((120, 80), NO_MAX, dtype=np.int16)
-    tilt = []
-    for s in range(steps):
-        i0 = 4 + s * RUN
-        up_top[i0 : i0 + RUN, 30:40] = k0 + (s + 1) * RISE
-        if s in skip:
-            continue
-        for j in range(30, 40):
-            tilt += [(i0, j, k0 + k) for k in range(s * RISE, (s + 1) * RISE + 1)]
-            tilt.append((i0 + 1, j, k0 + (s + 1) * RISE))
-    return np.array(tilt, dtype=np.int64), up_top
+    """A flight rising along +i from row 4, 10 columns wide (see `flight_grid`)."""
+    return flight_grid((120, 80), 4, k0, steps, RUN, RISE, skip)
 
 
 def test_tilt_free_middles_of_deep_treads_join_the_flight() -> None:

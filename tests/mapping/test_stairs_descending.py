@@ -6,12 +6,11 @@ from dataclasses import dataclass, field
 
 import numpy as np
 import pytest
-from decision_scenes import V
+from decision_scenes import V, flight_grid
 from map_scenes import STAIR_X0, TOP
 
 from hsgm.agent.views import nav_points_in_views
 from hsgm.datasets.gt import follow
-from hsgm.mapping.columns import NO_MAX
 from hsgm.mapping.config import FloorConfig, MapConfig, StairConfig
 from hsgm.mapping.hsgm_map import HSGMMap
 from hsgm.mapping.local_waypoints import local_waypoints
@@ -32,18 +31,9 @@ def _descending_flight(hidden: tuple[int, ...] = ()) -> tuple[np.ndarray, np.nda
     """A flight going down from this floor along -i (rows), 10 columns wide, onto a lower floor
     that spans rows 0..FOOT and columns 20..50. Tilted voxels on every riser except those of the
     steps in `hidden` (a flight seen from above hides its risers); up-facing tops everywhere."""
-    up_top = np.full((160, 80), NO_MAX, dtype=np.int16)
+    tilt, up_top = flight_grid((160, 80), FOOT, K_LOW, STEPS, RUN, RISE, skip=hidden)
     up_top[:FOOT, 20:50] = K_LOW
-    tilt = []
-    for s in range(STEPS):
-        i0 = FOOT + s * RUN
-        up_top[i0 : i0 + RUN, 30:40] = K_LOW + (s + 1) * RISE
-        if s in hidden:
-            continue
-        for j in range(30, 40):
-            tilt += [(i0, j, K_LOW + k) for k in range(s * RISE, (s + 1) * RISE + 1)]
-            tilt.append((i0 + 1, j, K_LOW + (s + 1) * RISE))
-    return np.array(tilt, dtype=np.int64), up_top
+    return tilt, up_top
 
 
 def test_a_flight_going_down_is_found_when_the_risers_next_to_the_floor_are_hidden() -> None:
