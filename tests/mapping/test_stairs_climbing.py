@@ -52,6 +52,14 @@ def test_a_confirmed_flight_goes_when_its_plane_test_fails() -> None:
     assert not stair_cells(flat, flat_top, 4, V, CFG, confirmed=confirmed).any()
 
 
+def test_a_confirmed_flight_goes_when_its_treads_leave_the_floor_in_one_bound() -> None:
+    full, up_top = _flight()
+    confirmed = stair_cells(full, up_top, 4, V, CFG)
+    lifted, lifted_top = _flight(k0=5)  # the same plane, its lowest tread 0.45 m up: a sofa's seat, a table
+    assert not stair_cells(lifted, lifted_top, 4, V, CFG).any()  # never a flight when first seen so ...
+    assert not stair_cells(lifted, lifted_top, 4, V, CFG, confirmed=confirmed).any()  # ... nor once confirmed
+
+
 def test_a_railing_above_a_descending_flight_does_not_spoil_it() -> None:
     tilt, up_top = _flight(k0=-8 * RISE - 1)  # the flight goes down from this floor
     rail_j = 40  # the railing around the opening, beside the flight's edge, 0.9 m above the floor

@@ -67,6 +67,7 @@ class StairConfig:
     min_tread_share: float = 0.7  # share of a cluster's up-facing column tops that must lie on the plane
     floor_junction_m: float = 0.1  # tilted voxels this close to the floor surface are ignored
     max_riser_m: float = 0.25  # a tilted voxel counts when a tread (up-facing) lies at most this far above it
+    min_tread_columns: int = 4  # a tread level of a flight holds at least this many columns (5 cm: 0.01 m2)
     tread_reach_m: float = 1.0  # a flight grows over connected on-plane treads this far (treads seen without risers)
     landing_reach_m: float = 0.0  # ... and over the floor level with its far-end tread this far beyond it (0 = off:
     # stair nodes skip the obstacle check, so a landing strip can carry edges into walls there)

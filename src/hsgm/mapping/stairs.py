@@ -115,7 +115,11 @@ def stair_cells(
     a new place can miss a nosing or two (a height gap) or show a tread off the
     plane for a step, and a staircase must not blink out of the map. A cluster
     holding a confirmed column needs only the plane tests (count, inlier share,
-    slope); confirmed columns stay stair unless their cluster fails those.
+    slope) and the ladder test; confirmed columns stay stair unless their cluster
+    fails those. The ladder test (`_ladder_reach`: tread levels climbing from the
+    floor by at most a riser each, for `min_height_span_m`) holds for every flight
+    and rejects what hysteresis alone would keep: a sofa's seat and back, a table
+    and its chairs, once a view made them look like a flight.
     """
     shape = up_top.shape
     nothing_new = np.zeros(shape, dtype=bool) if confirmed is None else confirmed.copy()
@@ -145,14 +149,14 @@ def stair_cells(
         old_cells = confirmed.reshape(ch, block, cw, block).any(axis=(1, 3))
         held = (np.bincount(labels[old_cells], minlength=n + 1) > 0) & plane_ok
     held[0] = keep[0] = False
-    keep, win, part = _flights(up_top, tilt_ijk, labels, block, keep, held, coef, voxel_size, cfg)
+    keep, climbs, win, part = _flights(up_top, tilt_ijk, labels, block, keep, held, coef, voxel_size, cfg, confirmed)
     cells = np.zeros(ch * cw, dtype=bool)
     cells[cell[inl & keep[lab]]] = True
     columns = _to_columns(cells.reshape(ch, cw), block)
     if win is not None:
         columns[win] |= part
     if confirmed is not None:  # hysteresis: only a failed plane test removes a confirmed column
-        columns |= confirmed & _to_columns(_not_contradicted(labels, plane_ok), block)
+        columns |= confirmed & _to_columns(_not_contradicted(labels, plane_ok & climbs), block)
     return columns
 
 
@@ -209,17 +213,19 @@ def _flights(
     coef: FloatArray,
     voxel_size: float,
     cfg: StairConfig,
-) -> tuple[npt.NDArray[np.bool_], tuple[slice, slice] | None, BoolGrid]:
-    """The first-step test on each candidate's treads, then its treads and landing.
+    confirmed: BoolGrid | None = None,
+) -> tuple[npt.NDArray[np.bool_], npt.NDArray[np.bool_], tuple[slice, slice] | None, BoolGrid]:
+    """The first-step and ladder tests on each candidate's treads, then its treads and landing.
 
     `keep`: clusters passing every other test; `held`: clusters kept by hysteresis.
-    Returns the final keep per label, and the columns of the kept flights' treads and
+    Returns the final keep per label, whether each label's treads climb from the floor
+    (`_ladder_reach`; True for non-candidates, which are not tested), and the columns of the kept flights' treads and
     landings as a mask over a window of the grid (None: no candidate). All of it works
     on the window around the candidates' cells, padded by both reaches.
     """
     cand = np.where((keep | held)[labels], labels, 0)
     if not cand.any():
-        return np.zeros_like(keep), None, np.zeros((0, 0), dtype=bool)
+        return np.zeros_like(keep), np.ones_like(keep), None, np.zeros((0, 0), dtype=bool)
     pad = int(np.ceil((cfg.tread_reach_m + cfg.landing_reach_m) / (block * voxel_size))) + 1
     rows, cols = np.flatnonzero(cand.any(axis=1)), np.flatnonzero(cand.any(axis=0))
     ch, cw = cand.shape
@@ -230,12 +236,15 @@ def _flights(
     origin = (win[0].start, win[1].start)
     treads = _flight_treads(up, cand[cr, cc], block, coef, origin, voxel_size, cfg)
     keep = (keep & (_first_step(up, treads, len(keep), voxel_size, cfg) <= cfg.max_riser_m)) | held
+    climbs = _climbs(up, treads, None if confirmed is None else confirmed[win], len(keep), voxel_size, cfg)
+    climbs |= ~(keep | held)  # only candidates are tested
+    keep &= climbs
     flight = np.where(keep[treads], treads, 0)
     risers = np.zeros(up.shape, dtype=bool)
     ti, tj = tilt_ijk[:, 0] - origin[0], tilt_ijk[:, 1] - origin[1]
     inside = (ti >= 0) & (ti < up.shape[0]) & (tj >= 0) & (tj < up.shape[1])
     risers[ti[inside], tj[inside]] = True
-    return keep, win, (flight > 0) | _landings(up, flight, risers, voxel_size, cfg)
+    return keep, climbs, win, (flight > 0) | _landings(up, flight, risers, voxel_size, cfg)
 
 
 def _flight_treads(
@@ -425,6 +434,56 @@ def _tread_share(
     lab = col_lab[i, j].astype(np.int64)
     on = _on_plane(up_top, i, j, lab, coef, voxel_size, cfg)
     return np.asarray(np.bincount(lab, weights=on, minlength=n) / np.maximum(np.bincount(lab, minlength=n), 1))
+
+
+def _climbs(
+    up_top: npt.NDArray[np.int16],
+    treads: npt.NDArray[np.int64],
+    confirmed: BoolGrid | None,
+    n: int,
+    voxel_size: float,
+    cfg: StairConfig,
+) -> npt.NDArray[np.bool_]:
+    """Per label: its treads, joined with the confirmed stair columns they touch, climb from
+    the floor for `min_height_span_m` (`_ladder_reach`). The confirmed columns carry the
+    lower steps of a flight whose upper part a view saw apart; strips of unseen columns
+    between treads are bridged as `_grow` bridges them."""
+    region = treads > 0 if confirmed is None else (treads > 0) | confirmed
+    bridged = ndimage.binary_dilation(region, _SQUARE, iterations=_HOLE_CLOSING)  # unseen strips between treads
+    parts, m = ndimage.label(bridged, _SQUARE)
+    parts[~region] = 0
+    part_ok = _ladder_reach(up_top, parts, m + 1, voxel_size, cfg) >= cfg.min_height_span_m
+    i, j = np.nonzero(treads)
+    out = np.zeros(n, dtype=bool)
+    np.logical_or.at(out, treads[i, j], part_ok[parts[i, j]])
+    return out
+
+
+def _ladder_reach(
+    up_top: npt.NDArray[np.int16], treads: npt.NDArray[np.int64], n: int, voxel_size: float, cfg: StairConfig
+) -> FloatArray:
+    """Per label: the height (m, up or down) its treads climb from the floor, each tread level
+    at most `max_riser_m` beyond the last. A flight is a ladder of evenly spaced treads; a
+    sofa's seat (0.45 m), a table top and a backrest are not, however well they fit a plane.
+    A level is a height held by at least `min_tread_columns` tread columns (stray tops are no tread).
+    """
+    reach = np.zeros(n)
+    i, j = np.nonzero(treads)
+    if not len(i):
+        return reach
+    lab = treads[i, j].astype(np.int64)
+    z = np.abs(up_top[i, j].astype(np.int64))
+    levels, counts = np.unique(lab * (int(z.max()) + 1) + z, return_counts=True)
+    lab_u, z_u = np.divmod(levels[counts >= cfg.min_tread_columns], int(z.max()) + 1)
+    riser = round(cfg.max_riser_m / voxel_size)
+    for label in np.unique(lab_u):  # a few candidate flights, a few dozen levels each
+        top = 0
+        for level in z_u[lab_u == label]:  # ascending
+            if level - top > riser:
+                break
+            top = max(top, int(level))
+        reach[label] = top * voxel_size
+    return reach
 
 
 def _first_step(
