@@ -5,9 +5,21 @@ from __future__ import annotations
 import numpy as np
 
 from hsgm.mapping.layers import GeometricLayer
+from hsgm.planning.subtasks import DirectiveKind, Subtask
 from hsgm.types import FloatArray
 
 MIN_RISE_M = 0.15  # stair surfaces this far from the floor height tell the direction
+
+
+def first_stairs(subtasks: tuple[Subtask, ...]) -> tuple[int, float] | None:
+    """(subtask index, +1 up / -1 down) of the instruction's first stairs directive, or None."""
+    for i, sub in enumerate(subtasks):
+        for d in sub.directives:
+            if d.kind is DirectiveKind.GO_UP_STAIRS:
+                return i, 1.0
+            if d.kind is DirectiveKind.GO_DOWN_STAIRS:
+                return i, -1.0
+    return None
 
 
 def stairs_direction(layer: GeometricLayer) -> float | None:
@@ -18,6 +30,14 @@ def stairs_direction(layer: GeometricLayer) -> float | None:
     if len(dz) == 0:
         return None
     return 1.0 if float(np.median(dz)) > 0 else -1.0
+
+
+def stair_points_toward(layer: GeometricLayer, sign: float, max_rise_m: float = np.inf) -> FloatArray:
+    """(M, 3) the mapped stair surface that leads up (`sign` +1) or down (-1) from the floor:
+    its points between MIN_RISE_M and `max_rise_m` above (below) the floor height."""
+    stairs = np.asarray(layer.stair_points, dtype=np.float64).reshape(-1, 3)
+    rise = sign * (stairs[:, 2] - layer.floor_height)
+    return stairs[(rise >= MIN_RISE_M) & (rise <= max_rise_m)]
 
 
 def stair_distances(layer: GeometricLayer, positions: FloatArray) -> FloatArray:

@@ -8,7 +8,7 @@ nearest frontier (over navigable cells, so never through a wall) ranks where to 
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import cached_property
 
 import numpy as np
@@ -16,6 +16,7 @@ import numpy.typing as npt
 from scipy import ndimage
 from scipy.sparse import csr_matrix
 from scipy.sparse.csgraph import dijkstra
+from scipy.spatial import cKDTree
 
 from hsgm.mapping.layers import GeometricLayer
 from hsgm.types import FloatArray
@@ -70,12 +71,24 @@ class FrontierMap:
         ij = np.argwhere(self.navigable)
         xy = (ij + self.origin + 0.5) * self.cell_m
         gap = np.maximum(np.abs(xy - np.asarray(center)[:2]) - 0.5 * np.asarray(extent)[:2], 0.0)
-        near = np.zeros_like(self.navigable)
-        close = np.linalg.norm(gap, axis=1) <= reach_m
-        if not np.any(close):
+        return self._walk_to_cells(ij, np.linalg.norm(gap, axis=1) <= reach_m)
+
+    def walk_to_points(self, points: FloatArray) -> FloatArray | None:
+        """(W, H) walking distance (m) to the navigable cells holding any of (N, 3) points (their
+        xy); None when none of them lies on a known navigable cell."""
+        pts = np.asarray(points, dtype=np.float64).reshape(-1, 3)
+        ij = np.floor(pts[:, :2] / self.cell_m).astype(np.int64) - self.origin
+        inside = np.all((ij >= 0) & (ij < np.array(self.navigable.shape)), axis=1)
+        ij = ij[inside]
+        return self._walk_to_cells(ij, self.navigable[ij[:, 0], ij[:, 1]])
+
+    def _walk_to_cells(self, ij: npt.NDArray[np.int64], chosen: npt.NDArray[np.bool_]) -> FloatArray | None:
+        """The walking-distance field to the grid cells `ij[chosen]`; None when none is chosen."""
+        if not np.any(chosen):
             return None
-        near[ij[close, 0], ij[close, 1]] = True
-        return _walking_distance(self.navigable, near, self.cell_m)
+        sources = np.zeros_like(self.navigable)
+        sources[ij[chosen, 0], ij[chosen, 1]] = True
+        return _walking_distance(self.navigable, sources, self.cell_m)
 
 
 def frontier_map(layer: GeometricLayer, cell_m: float = 0.25) -> FrontierMap | None:
@@ -121,6 +134,20 @@ def _walking_distance(nav: npt.NDArray[np.bool_], sources: npt.NDArray[np.bool_]
         return out
     out[nav] = dijkstra(graph, directed=False, indices=src, min_only=True)
     return out
+
+
+def without_visited(fm: FrontierMap, trajectory: FloatArray, radius_m: float = 1.0) -> FrontierMap:
+    """`fm` less the frontier cells within `radius_m` (xy) of the walked path (N, 3): a frontier
+    the agent stood next to and still could not see stays unknown, and would draw it back."""
+    traj = np.asarray(trajectory, dtype=np.float64).reshape(-1, 3)[:, :2]
+    cells = np.argwhere(fm.frontier)
+    if len(traj) == 0 or len(cells) == 0:
+        return fm
+    xy = (cells + fm.origin + 0.5) * fm.cell_m
+    seen = cKDTree(traj).query(xy, k=1, distance_upper_bound=radius_m)[0] <= radius_m
+    frontier = fm.frontier.copy()
+    frontier[cells[seen, 0], cells[seen, 1]] = False
+    return replace(fm, frontier=frontier)
 
 
 def frontier_cells(layer: GeometricLayer, cell_m: float = 0.25) -> FloatArray:

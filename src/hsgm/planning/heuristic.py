@@ -31,12 +31,12 @@ from hsgm.planning.context import (
     PlannerAction,
 )
 from hsgm.planning.decompose import decompose
-from hsgm.planning.floors import stair_distances, stairs_direction
-from hsgm.planning.frontier import FrontierMap, frontier_map, frontier_scores
+from hsgm.planning.floors import MIN_RISE_M, first_stairs, stair_distances, stair_points_toward, stairs_direction
+from hsgm.planning.frontier import FrontierMap, frontier_map, frontier_scores, without_visited
 from hsgm.planning.goal import FinalGoal, final_goal
 from hsgm.planning.grounding import box_distance, box_distances, ground
 from hsgm.planning.parse import ground_word, looks_english
-from hsgm.planning.stall import StallWatch
+from hsgm.planning.stall import FailedChoices, StallWatch
 from hsgm.planning.subtasks import STOP_KINDS, TURN_KINDS, Directive, DirectiveKind, Subtask
 from hsgm.scenes.categories import STRUCTURE
 from hsgm.types import FloatArray
@@ -56,7 +56,10 @@ class HeuristicConfig:
     straight_distance_m: float = 3.0  # "go straight" / "exit the room" done after this displacement
     give_up_distance_m: float = 8.0  # an ungrounded landmark directive is dropped after this
     lookahead_m: float = 4.0  # an ungrounded directive is done once the next target is this close
-    floor_change_m: float = 1.8  # a height change that counts as having taken the stairs (storey ~2.8 m)
+    floor_change_m: float = 2.4  # a height change that counts as having taken the stairs (storey ~2.8 m)
+    stair_foot_m: float = 0.7  # the first treads of a flight (this far from the floor) are walked to
+    back_down_m: float = 0.3  # once up (down) a storey, waypoints this far below (above) lead back
+    stairs_end_m: float = 3.0  # a room entered this close to where the stairs were left is the one there
     side_min_deg: float = 30.0  # a waypoint is on the left / right between these bearings
     side_max_deg: float = 150.0
     improve_m: float = 0.25  # a waypoint must bring the target this much closer to be worth it
@@ -117,6 +120,9 @@ class HeuristicPlanner:
         self._floor_decisions: dict[tuple[object, ...], int] = {}  # ObjectNav: decisions per (episode, floor)
         self._goal_watch = StallWatch(self.config.improve_m, self.config.goal_patience)  # keyed by goal id
         self._faced = -1  # the goal id the agent last turned to face
+        self._feet: dict[tuple[int, float], FloatArray] = {}  # (floor, sign): the flight's first treads
+        self._failed = FailedChoices()
+        self._arrival: FloatArray | None = None  # where the agent first stood off the start floor (VLN)
 
     def decompose(self, instruction: str) -> list[Subtask]:
         self._progress = None
@@ -129,13 +135,18 @@ class HeuristicPlanner:
                 f"episode {ctx.episode_id}: the heuristic planner handles English only "
                 f"(language {ctx.language!r}); use --planner vlm for this episode"
             )
-        self._frontier_map = frontier_map(ctx.geometric) if ctx.geometric is not None else None
+        fm = frontier_map(ctx.geometric) if ctx.geometric is not None else None
+        self._frontier_map = None if fm is None else without_visited(fm, ctx.trajectory)
         self._goal = final_goal(ctx.subtasks or (ctx.subtask,)) if ctx.task == "vln" else None
         self._frontier = np.zeros((0, 2)) if self._frontier_map is None else self._frontier_map.cells
+        self._failed.observe((ctx.episode_id, ctx.instruction), ctx.trajectory)
+        ctx = self._usable(ctx)
         if ctx.task == "objectnav":
             action, thought = self._objectnav(ctx)
         else:
             action, thought = self._vln(ctx)
+        chosen = ctx.waypoint(action.waypoint) if action.waypoint is not None else None
+        self._failed.chose(ctx.trajectory, None if chosen is None else chosen.position)
         return Decision(
             action=action,
             thought=thought,
@@ -143,6 +154,23 @@ class HeuristicPlanner:
             raw_text=thought,
             latency_s=time.perf_counter() - t0,
         )
+
+    def _usable(self, ctx: DecisionContext) -> DecisionContext:
+        """`ctx` without the waypoints the follower failed to reach this episode and, once the
+        agent has climbed (descended) a storey's worth of the instruction's stairs, without those
+        that lead back down (up); unchanged when that would leave none."""
+        pos = ctx.waypoint_positions()
+        if len(pos) == 0:
+            return ctx
+        keep = self._failed.usable(pos)
+        found = first_stairs(ctx.subtasks or (ctx.subtask,)) if ctx.task == "vln" else None
+        if found is not None and self._episode == (ctx.episode_id, ctx.instruction):
+            sign = found[1]
+            if sign * (ctx.pose.position[2] - self._start[2]) >= 0.5 * self.config.floor_change_m:
+                keep &= sign * (pos[:, 2] - ctx.pose.position[2]) > -self.config.back_down_m
+        if keep.all() or not keep.any():
+            return ctx
+        return replace(ctx, waypoints=tuple(w for w, k in zip(ctx.waypoints, keep, strict=True) if k))
 
     # ------------------------------------------------------------------ VLN
     def _state(self, ctx: DecisionContext) -> _Progress:
@@ -167,6 +195,8 @@ class HeuristicPlanner:
             self._goal_watch.reset()
             self._start = np.asarray(start, dtype=np.float64).copy()
             self._start_floor = ctx.floor_index
+            self._feet = {}
+            self._arrival = None
 
     def _final_instance(self, ctx: DecisionContext) -> tuple[FinalGoal, SemanticInstance] | None:
         """The instruction's final landmark, once the chain of its landmarks is grounded (`chain.py`).
@@ -270,6 +300,11 @@ class HeuristicPlanner:
         final = self._final_instance(ctx)
         if final is not None:
             return self._head_for_goal(ctx, final[1])
+        stairs = self._stairs_plan(ctx)
+        if stairs is not None:
+            return stairs
+        if self._arrival is None and first_stairs(ctx.subtasks or (ctx.subtask,)) and self._left_start_floor(ctx):
+            self._arrival = ctx.pose.position.copy()
         p = self._state(ctx)
         p.decisions += 1
         directives = ctx.subtask.directives
@@ -288,6 +323,76 @@ class HeuristicPlanner:
                 return acted[0], f"{d.kind.value} {d.target or ''}: {acted[1]}".strip()
             self._advance(ctx, p)  # reached where it stands
         return STOP, f"subtask {ctx.subtask_index + 1} ({ctx.subtask.text!r}) is done"
+
+    def _stairs_plan(self, ctx: DecisionContext) -> tuple[PlannerAction, str] | None:
+        """Take the instruction's stairs while the agent is still on the floor it started on.
+
+        The route of an instruction that takes the stairs leads over the flight, whatever the
+        subtasks before it say: once this floor's flight toward the other floor is mapped, those
+        subtasks are closed (STOP) and the agent walks to the flight and along it. From the
+        stairs subtask on, every decision goes to the stairs (exploring while none are mapped),
+        and a subtask is closed before its step budget runs out (backtracking would walk back).
+        None: no stairs in the instruction, the floor already changed, or the search is over.
+        """
+        found = first_stairs(ctx.subtasks or (ctx.subtask,))
+        if found is None or self._left_start_floor(ctx) or ctx.step >= self._search_end(ctx):
+            return None
+        index, sign = found
+        way = "up" if sign > 0 else "down"
+        foot = self._flight_foot(ctx, sign)
+        if ctx.subtask_index < index:
+            if len(foot) == 0:
+                return None  # the directives lead toward the stairs
+            return STOP, f"the stairs {way} are mapped: closing subtask {ctx.subtask_index + 1} to take them"
+        if not ctx.is_final_subtask and ctx.subtask_steps >= self.config.subtask_step_budget:
+            return STOP, f"still on the way {way} the stairs: closing subtask {ctx.subtask_index + 1}"
+        return self._to_stairs(ctx, foot, sign)
+
+    def _flight_foot(self, ctx: DecisionContext, sign: float) -> FloatArray:
+        """(M, 3) the first treads (up to `stair_foot_m` from the floor) of this floor's flight
+        toward `sign`, as last mapped on this floor in this episode (stair labels flicker)."""
+        key = (ctx.floor_index, sign)
+        geo = ctx.geometric
+        foot = np.zeros((0, 3)) if geo is None else stair_points_toward(geo, sign, self.config.stair_foot_m)
+        if len(foot):
+            self._feet[key] = foot
+        return self._feet.get(key, foot)
+
+    def _at_stairs_end(self, ctx: DecisionContext) -> bool:
+        """The agent took the instruction's stairs and stands within `stairs_end_m` of where it
+        stepped off them."""
+        if self._arrival is None or not self._left_start_floor(ctx):
+            return False
+        return float(np.linalg.norm((ctx.pose.position - self._arrival)[:2])) <= self.config.stairs_end_m
+
+    def _left_start_floor(self, ctx: DecisionContext) -> bool:
+        """The agent is on another floor (or a storey's height away) than where the episode began."""
+        dz = abs(float(ctx.pose.position[2] - self._start[2]))
+        return ctx.floor_index != self._start_floor or dz >= self.config.floor_change_m
+
+    def _to_stairs(self, ctx: DecisionContext, foot: FloatArray, sign: float) -> tuple[PlannerAction, str]:
+        """Along the flight toward `sign` (+1 up, -1 down): on it, the waypoint that rises most;
+        before it, the one with the shortest walk (over the mapped floor) to its `foot` and the
+        most rise; exploring (with the rise) while the flight is not mapped."""
+        pos = ctx.waypoint_positions()
+        way = "up" if sign > 0 else "down"
+        if len(pos) == 0:
+            return LEFT, f"no waypoints: looking around for the stairs {way}"
+        rise = 4.0 * np.clip(sign * (pos[:, 2] - ctx.pose.position[2]), -0.5, 1.0)
+        novelty = 0.5 * self._novelty(ctx, pos)
+        geo = ctx.geometric
+        if geo is not None and sign * (ctx.pose.position[2] - geo.floor_height) >= MIN_RISE_M:
+            k = ctx.waypoints[int(np.argmax(rise + novelty))].id
+            return PlannerAction.to_waypoint(k), f"on the stairs {way}: waypoint {k}"
+        fm = self._frontier_map
+        field = None if fm is None or len(foot) == 0 else fm.walk_to_points(foot)
+        if fm is None or field is None:
+            k = ctx.waypoints[int(np.argmax(self._explore_scores(ctx, None) + rise))].id
+            return PlannerAction.to_waypoint(k), f"the stairs {way} are not mapped: exploring, waypoint {k}"
+        walk = np.minimum(fm.lookup(field, pos), 20.0)
+        i = int(np.argmax(rise - walk + novelty))
+        k = ctx.waypoints[i].id
+        return PlannerAction.to_waypoint(k), f"to the stairs {way}: waypoint {k} is {walk[i]:.1f} m walk from the flight"
 
     @staticmethod
     def _advance(ctx: DecisionContext, p: _Progress) -> None:
@@ -328,9 +433,12 @@ class HeuristicPlanner:
             return p.turned
         if d.kind in (K.GO_UP_STAIRS, K.GO_DOWN_STAIRS):
             dz = ctx.pose.position[2] - p.start[2]
-            return ctx.floor_index != p.start_floor or abs(dz) >= cfg.floor_change_m
+            moved_floor = ctx.floor_index != p.start_floor or abs(dz) >= cfg.floor_change_m
+            return moved_floor or self._left_start_floor(ctx)
         if d.target is None:
             return d.kind in STOP_KINDS or moved >= cfg.straight_distance_m or p.turned
+        if d.kind is K.ENTER_ROOM and self._at_stairs_end(ctx):
+            return True  # the room at the head (foot) of the instruction's stairs is entered off the flight
         if self._is_goal(d):
             return ctx.step >= self._search_end(ctx)  # the chain commits to the goal; until then search
         inst = self._target(ctx, d)
@@ -409,19 +517,9 @@ class HeuristicPlanner:
         return PlannerAction.to_waypoint(k), f"waypoint {k} lies on that side"
 
     def _stairs(self, ctx: DecisionContext, d: Directive) -> tuple[PlannerAction, str]:
-        pos = ctx.waypoint_positions()
-        if len(pos) == 0:
-            return LEFT, "no waypoints: looking around for the stairs"
+        """A stairs directive after the first (`_stairs_plan` takes the first): along the flight."""
         sign = 1.0 if d.kind is K.GO_UP_STAIRS else -1.0
-        dz = sign * (pos[:, 2] - ctx.pose.position[2])
-        score = self._scores(ctx, None) + 4.0 * np.clip(dz, -0.5, 1.0)
-        inst = self._target(ctx, d)
-        if inst is not None:
-            score -= box_distances(pos, inst)
-        elif ctx.geometric is not None and len(ctx.geometric.stair_points):
-            score -= np.minimum(stair_distances(ctx.geometric, pos), 10.0)
-        k = ctx.waypoints[int(np.argmax(score))].id
-        return PlannerAction.to_waypoint(k), f"waypoint {k} leads {'up' if sign > 0 else 'down'}"
+        return self._to_stairs(ctx, self._flight_foot(ctx, sign), sign)
 
     def _approach(
         self,
@@ -554,11 +652,16 @@ class HeuristicPlanner:
         if not ctx.waypoints:
             turned = sum(1 for h in ctx.history[-4:] if h.action.kind is not STOP.kind and h.action.waypoint is None)
             return (AROUND if turned >= 3 else LEFT), "no waypoints: turning to look around"
-        score = self._scores(ctx, bearing)
-        if self._frontier_map is not None and len(self._frontier):
-            walk = self._frontier_map.distances(ctx.waypoint_positions())
-            score -= self.config.w_frontier_path * np.minimum(walk, 20.0)
+        score = self._explore_scores(ctx, bearing)
         if away_from is not None:
             score += 0.5 * np.minimum(box_distances(ctx.waypoint_positions(), away_from), 4.0)
         k = ctx.waypoints[int(np.argmax(score))].id
         return PlannerAction.to_waypoint(k), f"exploring: waypoint {k}"
+
+    def _explore_scores(self, ctx: DecisionContext, bearing: float | None) -> FloatArray:
+        """(K,) `_scores` less the walk from each waypoint to the nearest frontier."""
+        score = self._scores(ctx, bearing)
+        if self._frontier_map is not None and len(self._frontier):
+            walk = self._frontier_map.distances(ctx.waypoint_positions())
+            score -= self.config.w_frontier_path * np.minimum(walk, 20.0)
+        return score
