@@ -11,7 +11,7 @@ from typing import Any
 
 import numpy as np
 
-from hsgm.mapping.layers import SemanticInstance, SemanticLayer, Waypoint
+from hsgm.mapping.layers import GeometricLayer, SemanticInstance, SemanticLayer, Waypoint
 from hsgm.planning import (
     ActionKind,
     DecisionContext,
@@ -147,3 +147,19 @@ class ToyWorld:
                 turn = {ActionKind.LEFT: np.pi / 2, ActionKind.RIGHT: -np.pi / 2, ActionKind.AROUND: np.pi}
                 pose = Pose(pose.position, pose.yaw + turn[action.kind])
         return pose, max_decisions, labels
+
+
+def two_rooms() -> GeometricLayer:
+    """Two 3 x 2 m rooms side by side (x < 0 and x > 0.2), a wall at x = 0.1 with a door at y in [1.5, 2)."""
+    xs, ys = np.meshgrid(np.arange(-3.0, 3.2, 0.1) + 0.05, np.arange(0.0, 2.0, 0.1) + 0.05)
+    wall_x = (xs > 0.0) & (xs < 0.2)
+    door = wall_x & (ys > 1.5)
+    nav_mask = ~wall_x | door
+    nav = np.c_[xs[nav_mask], ys[nav_mask], np.zeros(int(nav_mask.sum()))]
+    wall = np.c_[xs[wall_x & ~door], ys[wall_x & ~door], np.ones(int((wall_x & ~door).sum()))]
+    bx = np.arange(-3.1, 3.3, 0.1)
+    border = np.concatenate([np.c_[bx, np.full_like(bx, -0.05)], np.c_[bx, np.full_like(bx, 2.05)],
+                             np.c_[np.full(21, -3.05), np.linspace(0, 2, 21)],
+                             np.c_[np.full(21, 3.25), np.linspace(0, 2, 21)]])  # fmt: skip
+    obstacles = np.vstack([wall, np.c_[border, np.ones(len(border))]])
+    return GeometricLayer(0.1, 0, 0.0, nav_points=nav, obstacle_points=obstacles)

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
-from planning_builders import instance, make_context, waypoints
+from planning_builders import instance, make_context, two_rooms, waypoints
 
 from hsgm.mapping.layers import GeometricLayer
 from hsgm.planning import STOP, HeuristicPlanner, PlannerAction, decompose
@@ -124,24 +124,8 @@ def test_after_the_stairs_the_goal_is_not_on_the_start_floor() -> None:
     assert planner.decide(above).action == WP(2)
 
 
-def _two_rooms() -> GeometricLayer:
-    """Two 3 x 2 m rooms side by side (x < 0 and x > 0.2), a wall at x = 0.1 with a door at y in [1.5, 2)."""
-    xs, ys = np.meshgrid(np.arange(-3.0, 3.2, 0.1) + 0.05, np.arange(0.0, 2.0, 0.1) + 0.05)
-    wall_x = (xs > 0.0) & (xs < 0.2)
-    door = wall_x & (ys > 1.5)
-    nav_mask = ~wall_x | door
-    nav = np.c_[xs[nav_mask], ys[nav_mask], np.zeros(int(nav_mask.sum()))]
-    wall = np.c_[xs[wall_x & ~door], ys[wall_x & ~door], np.ones(int((wall_x & ~door).sum()))]
-    bx = np.arange(-3.1, 3.3, 0.1)
-    border = np.concatenate([np.c_[bx, np.full_like(bx, -0.05)], np.c_[bx, np.full_like(bx, 2.05)],
-                             np.c_[np.full(21, -3.05), np.linspace(0, 2, 21)],
-                             np.c_[np.full(21, 3.25), np.linspace(0, 2, 21)]])  # fmt: skip
-    obstacles = np.vstack([wall, np.c_[border, np.ones(len(border))]])
-    return GeometricLayer(0.1, 0, 0.0, nav_points=nav, obstacle_points=obstacles)
-
-
 def test_walking_distance_goes_through_the_door_not_the_wall() -> None:
-    fm = frontier_map(_two_rooms())
+    fm = frontier_map(two_rooms())
     assert fm is not None and not fm.frontier.any()  # closed rooms: nothing left to explore
     field = fm.walk_to_box(np.array([2.0, 0.25, 0.4]), np.array([0.5, 0.5, 0.8]), reach_m=0.5)
     assert field is not None
@@ -151,5 +135,5 @@ def test_walking_distance_goes_through_the_door_not_the_wall() -> None:
     agent = HeuristicPlanner()
     sofa = [instance(7, "sofa", (2.0, 0.25), size=0.5)]
     ctx = make_context("Stop next to the sofa.", pose=(-0.5, 0.25, 0.0), points=[(-0.3, 0.3), (-0.5, 1.75)],
-                       objects=sofa, geometric=_two_rooms(), trajectory=np.array([[-9.0, 0.0, 0.0]]))
+                       objects=sofa, geometric=two_rooms(), trajectory=np.array([[-9.0, 0.0, 0.0]]))
     assert agent.decide(ctx).action == WP(2)  # the waypoint by the door, not the one against the wall

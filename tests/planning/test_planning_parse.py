@@ -77,6 +77,11 @@ def test_colour_qualifier_and_compound_room_object() -> None:
     assert (d.kind, d.landmark, d.room, d.qualifier) == (K.TURN_LEFT, "sink", "bathroom", "white")
     (m,) = find_mentions("the grey couch")
     assert (m.landmark, m.qualifier) == ("sofa", "gray")
+    (d,) = parse_directives("stop near the tan cabinet in the bedroom")
+    assert (d.kind, d.landmark, d.room, d.qualifier) == (K.STOP_NEAR, "cabinet", "bedroom", "tan")
+    assert d.text == "stop near the tan cabinet in the bedroom"
+    walk, into = parse_directives("walk past the sofa into the kitchen")  # a room entered, not the sofa's room
+    assert (walk.landmark, walk.room, into.kind, into.room) == ("sofa", None, K.ENTER_ROOM, "kitchen")
 
 
 def test_directive_spans_are_exact() -> None:

@@ -11,6 +11,7 @@ the segmenter) for a fixed cost. The final landmark's instance in the best chain
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
 
 import numpy as np
@@ -87,14 +88,16 @@ def match_chain(
     start_floor: int,
     skip_cost_m: float = 6.0,
     final_exclude: frozenset[int] = frozenset(),
+    final_penalty: Mapping[int, float] | None = None,
 ) -> ChainMatch | None:
     """The shortest chain start -> links (in order) over `instances`; None when the final
     link has no candidate.
 
     Cost: the horizontal distances between consecutive assigned instances' centres (from
-    `start`), plus `skip_cost_m` per unassigned link; the final link is always assigned, never
-    to an instance id in `final_exclude` nor to one the chain met earlier. Consecutive links
-    never share an instance.
+    `start`), plus `skip_cost_m` per unassigned link, plus `final_penalty[id]` (m) for the
+    instance the final link takes (e.g. one outside the room the instruction names); the
+    final link is always assigned, never to an instance id in `final_exclude` nor to one the
+    chain met earlier. Consecutive links never share an instance.
     """
     best: ChainMatch | None = None
     todo = [(frozenset(final_exclude), frozenset[int]())]
@@ -102,7 +105,7 @@ def match_chain(
         if not todo:
             break
         not_final, not_earlier = todo.pop()
-        match = _viterbi(links, instances, start, start_floor, skip_cost_m, not_final, not_earlier)
+        match = _viterbi(links, instances, start, start_floor, skip_cost_m, not_final, not_earlier, final_penalty or {})
         if match is None or match.final is None or (best is not None and match.cost >= best.cost):
             continue
         reused = match.final.id in {i.id for i in match.instances[:-1] if i is not None}
@@ -122,6 +125,7 @@ def _viterbi(
     skip_cost_m: float,
     final_exclude: frozenset[int],
     earlier_exclude: frozenset[int],
+    final_penalty: Mapping[int, float],
 ) -> ChainMatch | None:
     """One pass of the dynamic programme (see `match_chain`); states: the start or the last
     assigned instance."""
@@ -147,6 +151,8 @@ def _viterbi(
         assigned = np.zeros(n_states, dtype=bool)
         if len(cands):
             via = cost[:, None] + dist[:, cands]  # (states, cands)
+            if last and final_penalty:
+                via += np.array([final_penalty.get(instances[k - 1].id, 0.0) for k in cands])[None, :]
             via[cands, np.arange(len(cands))] = np.inf  # never the same instance twice in a row
             best_prev = np.argmin(via, axis=0)
             best = via[best_prev, np.arange(len(cands))]

@@ -116,8 +116,9 @@ def frontier_map(layer: GeometricLayer, cell_m: float = 0.25) -> FrontierMap | N
     return FrontierMap(lo, cell_m, nav_g, front)
 
 
-def _walking_distance(nav: npt.NDArray[np.bool_], sources: npt.NDArray[np.bool_], cell_m: float) -> FloatArray:
-    """(W, H) shortest 4-connected path length (m) over `nav` cells to the nearest `sources` cell."""
+def walking_graph(nav: npt.NDArray[np.bool_], cell_m: float) -> tuple[csr_matrix, npt.NDArray[np.int64]]:
+    """The 4-connected graph of the `nav` cells (edges `cell_m` long) and each cell's node index
+    (W, H; -1 where not navigable)."""
     index = np.full(nav.shape, -1, dtype=np.int64)
     n = int(nav.sum())
     index[nav] = np.arange(n)
@@ -127,10 +128,15 @@ def _walking_distance(nav: npt.NDArray[np.bool_], sources: npt.NDArray[np.bool_]
         rows.append(a[both])
         cols.append(b[both])
     r, c = np.concatenate(rows), np.concatenate(cols)
-    graph = csr_matrix((np.full(len(r), cell_m), (r, c)), shape=(n, n))
+    return csr_matrix((np.full(len(r), cell_m), (r, c)), shape=(n, n)), index
+
+
+def _walking_distance(nav: npt.NDArray[np.bool_], sources: npt.NDArray[np.bool_], cell_m: float) -> FloatArray:
+    """(W, H) shortest 4-connected path length (m) over `nav` cells to the nearest `sources` cell."""
+    graph, index = walking_graph(nav, cell_m)
     out = np.full(nav.shape, np.inf)
     src = index[sources & nav]
-    if n == 0 or len(src) == 0:
+    if graph.shape[0] == 0 or len(src) == 0:
         return out
     out[nav] = dijkstra(graph, directed=False, indices=src, min_only=True)
     return out

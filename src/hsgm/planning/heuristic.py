@@ -35,7 +35,9 @@ from hsgm.planning.floors import MIN_RISE_M, first_stairs, stair_distances, stai
 from hsgm.planning.frontier import FrontierMap, frontier_map, frontier_scores, without_visited
 from hsgm.planning.goal import FinalGoal, final_goal
 from hsgm.planning.grounding import box_distance, box_distances, ground
+from hsgm.planning.lexicon import ROOM_OBJECTS
 from hsgm.planning.parse import ground_word, looks_english
+from hsgm.planning.rooms import instance_room_types, room_map
 from hsgm.planning.stall import FailedChoices, StallWatch
 from hsgm.planning.subtasks import STOP_KINDS, TURN_KINDS, Directive, DirectiveKind, Subtask
 from hsgm.scenes.categories import STRUCTURE
@@ -75,6 +77,7 @@ class HeuristicConfig:
     final_settle_m: float = 2.0  # ...or this close when no waypoint gets closer (success radius: 3 m)
     final_give_up_m: float = 2.0  # ...or this close after `goal_patience` decisions without progress
     skip_cost_m: float = 6.0  # the chain's cost (m) of leaving one landmark unassigned
+    room_penalty_m: float = 6.0  # the chain's cost (m) of a final landmark outside the room the instruction names
     start_exclude_m: float = 2.5  # an instance this close to the episode start is not the goal (goals lie >= 5 m away)
     objectnav_stop_m: float = 0.7  # ObjectNav: STOP this close to the target's box
     objectnav_settle_m: float = 0.8  # ...or this close when no waypoint gets closer (view points: <= 1 m)
@@ -217,11 +220,16 @@ class HeuristicPlanner:
             for i in instances
             if box_distance(self._start, i) < self.config.start_exclude_m or not self._on_this_floor(ctx, i)
         )
-        match = match_chain(links, instances, self._start, self._start_floor, self.config.skip_cost_m, not_goal)
+        elsewhere = self._outside_named_room(ctx, goal.directive)
+        match = match_chain(
+            links, instances, self._start, self._start_floor, self.config.skip_cost_m, not_goal, elsewhere
+        )
         late = ctx.step >= self.config.late_commit_fraction * self._search_end(ctx)
         if match is None and late:  # a colour name the segmenter's mean colour never matched ("silver" fridge)
             links = tuple(replace(link, colour=None) for link in links)
-            match = match_chain(links, instances, self._start, self._start_floor, self.config.skip_cost_m, not_goal)
+            match = match_chain(
+                links, instances, self._start, self._start_floor, self.config.skip_cost_m, not_goal, elsewhere
+            )
         if match is None or match.final is None:
             return None
         blocking = [
@@ -232,6 +240,21 @@ class HeuristicPlanner:
         if blocking and not late:
             return None  # a landmark still ahead is unseen, or the goal may be the one an unseen mention meant
         return goal, match.final
+
+    def _outside_named_room(self, ctx: DecisionContext, d: Directive) -> dict[int, float]:
+        """Instance id -> `room_penalty_m` for the mapped instances of `d`'s landmark that do not
+        share a room (`rooms.py`) with the typical objects of the room `d` names ("the cabinet
+        in the bedroom"); empty when it names none, or one without typical objects (a hallway)."""
+        fm = self._frontier_map
+        if d.room is None or not ROOM_OBJECTS.get(d.room) or fm is None:
+            return {}
+        rooms = room_map(fm)
+        if rooms is None:
+            return {}
+        here = [i for i in ctx.semantic.instances if i.floor_index == ctx.floor_index]
+        types = instance_room_types(rooms, here)
+        cfg = self.config
+        return {i.id: cfg.room_penalty_m for i in here if i.label == d.landmark and d.room not in types[i.id]}
 
     def _head_for_goal(self, ctx: DecisionContext, inst: SemanticInstance) -> tuple[PlannerAction, str]:
         """Go to the waypoint nearest the final landmark; STOP (every subtask left) once close,

@@ -143,7 +143,8 @@ def ground_word(text: str) -> tuple[str | None, str | None]:
 
 
 def find_mentions(text: str) -> list[Mention]:
-    """Landmarks and rooms named in `text`; "bathroom sink" is one mention (sink, in bathroom)."""
+    """Landmarks and rooms named in `text`; "bathroom sink" and "the sink in the bathroom" are
+    one mention each (sink, in bathroom)."""
     raw: list[Mention] = []
     for match in _NOUN_RE.finditer(text):
         landmark, room = ground_word(match.group(0))
@@ -154,9 +155,17 @@ def find_mentions(text: str) -> list[Mention]:
         prev = out[-1] if out else None
         if prev and prev.landmark is None and m.landmark and not text[prev.end : m.start].strip():
             out[-1] = Mention(prev.start, m.end, m.landmark, prev.room, m.qualifier or prev.qualifier)
+        elif prev and prev.landmark and prev.room is None and m.landmark is None and m.room:
+            if _IN_THE.fullmatch(text, prev.end, m.start):  # "the cabinet in the bedroom"
+                out[-1] = Mention(prev.start, m.end, prev.landmark, m.room, prev.qualifier)
+            else:
+                out.append(m)
         else:
             out.append(m)
     return out
+
+
+_IN_THE = re.compile(r"\s+(?:in|inside|of)\s+(?:the\s+|this\s+|that\s+)?", re.IGNORECASE)
 
 
 def _colour_before(text: str, noun_start: int) -> tuple[int, str | None]:

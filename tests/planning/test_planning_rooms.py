@@ -1,0 +1,46 @@
+"""Rooms of the mapped floor (cut at doorways) and the room an instruction names for its goal."""
+
+from __future__ import annotations
+
+import numpy as np
+from planning_builders import instance, make_context, two_rooms
+
+from hsgm.planning import HeuristicPlanner
+from hsgm.planning.frontier import frontier_map
+from hsgm.planning.heuristic import HeuristicConfig
+from hsgm.planning.rooms import instance_room_types, room_map
+
+
+def test_the_doorway_parts_two_rooms_and_no_cell_crosses_the_wall() -> None:
+    fm = frontier_map(two_rooms())
+    assert fm is not None
+    rooms = room_map(fm)
+    assert rooms is not None
+    left, right = rooms.rooms_at(np.array([[-1.5, 0.5], [1.5, 0.5]]))
+    assert left > 0 and right > 0 and left != right
+    beside_wall = rooms.rooms_at(np.array([[-0.1, 0.3], [0.35, 0.3], [-2.9, 1.9], [3.1, 1.9]]))
+    assert beside_wall.tolist() == [left, right, left, right]
+    assert set(np.unique(rooms.labels[fm.navigable]).tolist()) == {left, right}
+
+
+def test_an_object_shares_the_room_types_of_the_typical_objects_beside_it() -> None:
+    fm = frontier_map(two_rooms())
+    assert fm is not None
+    rooms = room_map(fm)
+    assert rooms is not None
+    objects = [instance(1, "bed", (2.0, 1.0)), instance(2, "cabinet", (2.6, 0.3)), instance(3, "cabinet", (-2.0, 1.0))]
+    types = instance_room_types(rooms, objects)
+    assert types == {1: {"bedroom"}, 2: {"bedroom"}, 3: frozenset()}
+
+
+def test_the_goal_is_the_instance_in_the_room_the_instruction_names() -> None:
+    near, in_bedroom = instance(1, "cabinet", (-0.3, 0.3)), instance(2, "cabinet", (2.6, 0.3))
+    objects = [near, in_bedroom, instance(3, "bed", (2.0, 1.5))]
+    points = [(-1.0, 1.0), (1.0, 1.7)]
+
+    def goal_of(text: str) -> str:
+        ctx = make_context(text, pose=(-2.9, 0.2, 0.0), points=points, objects=objects, geometric=two_rooms())
+        return HeuristicPlanner(HeuristicConfig(start_exclude_m=1.0)).decide(ctx).thought  # rooms 3 m long
+
+    assert "cabinet #1" in goal_of("Stop near the cabinet.")  # the nearer one
+    assert "cabinet #2" in goal_of("Stop near the cabinet in the bedroom.")
