@@ -5,10 +5,12 @@ from __future__ import annotations
 import numpy as np
 from planning_builders import instance, make_context, two_rooms
 
-from hsgm.planning import HeuristicPlanner
+from hsgm.planning import STOP, HeuristicPlanner, PlannerAction
 from hsgm.planning.frontier import frontier_map
 from hsgm.planning.heuristic import HeuristicConfig
 from hsgm.planning.rooms import instance_room_types, room_map
+
+WP = PlannerAction.to_waypoint
 
 
 def test_the_doorway_parts_two_rooms_and_no_cell_crosses_the_wall() -> None:
@@ -44,3 +46,18 @@ def test_the_goal_is_the_instance_in_the_room_the_instruction_names() -> None:
 
     assert "cabinet #1" in goal_of("Stop near the cabinet.")  # the nearer one
     assert "cabinet #2" in goal_of("Stop near the cabinet in the bedroom.")
+
+
+def test_a_cabinet_against_the_wall_is_not_reached_from_the_room_behind_it() -> None:
+    fm = frontier_map(two_rooms())
+    assert fm is not None
+    cabinet = instance(1, "cabinet", (0.45, 0.5), size=0.3)  # in the right room, its back to the wall
+    behind, before = (-0.4, 0.5), (1.2, 0.5)  # 0.7 m from its box either way
+    assert fm.sees_box(np.array([behind, before]), cabinet.center, cabinet.extent).tolist() == [False, True]
+    ctx = make_context("Stop near the cabinet.", pose=(*behind, 0.0), points=[(-1.0, 1.7), (1.0, 1.7)],
+                       objects=[cabinet], geometric=two_rooms(), trajectory=np.array([[-2.9, 0.5, 0.0]]))
+    decision = HeuristicPlanner().decide(ctx)
+    assert decision.action == WP(2) and "behind a wall" in decision.thought  # round through the door
+    there = make_context("Stop near the cabinet.", pose=(*before, 0.0), points=[(-1.0, 1.7)],
+                         objects=[cabinet], geometric=two_rooms(), trajectory=np.array([[-2.9, 0.5, 0.0]]))
+    assert HeuristicPlanner().decide(there).action == STOP

@@ -21,6 +21,7 @@ from scipy.spatial import cKDTree
 from hsgm.mapping.layers import GeometricLayer
 from hsgm.types import FloatArray
 
+FEET_M = 0.2  # the floor under the agent's body may be unmapped (it is out of its views)
 MAX_POINTS = 10000  # points per class read (a strided subset: a 0.25 m cell holds ~25 floor voxels of 5 cm)
 
 
@@ -65,13 +66,40 @@ class FrontierMap:
         out[inside] = field[ij[inside, 0], ij[inside, 1]]
         return out
 
-    def walk_to_box(self, center: FloatArray, extent: FloatArray, reach_m: float) -> FloatArray | None:
+    def walk_to_box(
+        self, center: FloatArray, extent: FloatArray, reach_m: float, in_sight: bool = False
+    ) -> FloatArray | None:
         """(W, H) walking distance (m) to the navigable cells within `reach_m` of an axis-aligned
-        box (xy of `center`, `extent`); None when no known navigable cell is that close."""
+        box (xy of `center`, `extent`); with `in_sight`, only to those that see the box (`sees_box`):
+        not the ones behind the wall it stands against. None when no such cell is known."""
         ij = np.argwhere(self.navigable)
         xy = (ij + self.origin + 0.5) * self.cell_m
         gap = np.maximum(np.abs(xy - np.asarray(center)[:2]) - 0.5 * np.asarray(extent)[:2], 0.0)
-        return self._walk_to_cells(ij, np.linalg.norm(gap, axis=1) <= reach_m)
+        close = np.linalg.norm(gap, axis=1) <= reach_m
+        if in_sight:
+            close[close] = self.sees_box(xy[close], center, extent)
+        return self._walk_to_cells(ij, close)
+
+    def sees_box(
+        self, points: FloatArray, center: FloatArray, extent: FloatArray, feet_m: float = 0.0, samples: int = 10
+    ) -> npt.NDArray[np.bool_]:
+        """(N,) whether the straight line from each (N, 2+) point to the nearest point of a box
+        (xy of `center`, `extent`) runs over navigable cells only, but for its first `feet_m`
+        (`FEET_M` from the agent: the floor under it may be unmapped) and its last half cell
+        before the box: a wall or an unknown strip in between blocks it."""
+        pts = np.atleast_2d(np.asarray(points, dtype=np.float64))[:, :2]
+        half = 0.5 * np.asarray(extent, dtype=np.float64)[:2]
+        c = np.asarray(center, dtype=np.float64)[:2]
+        target = np.clip(pts, c - half, c + half)
+        t = np.linspace(0.0, 1.0, samples)[None, :, None]
+        line = pts[:, None, :] + t * (target - pts)[:, None, :]  # (N, S, 2)
+        gap = np.linalg.norm(np.maximum(np.abs(line - c) - half, 0.0), axis=2)
+        ij = np.floor(line / self.cell_m).astype(np.int64) - self.origin
+        inside = np.all((ij >= 0) & (ij < np.array(self.navigable.shape)), axis=2)
+        nav = np.zeros(inside.shape, dtype=bool)
+        nav[inside] = self.navigable[ij[inside][:, 0], ij[inside][:, 1]]
+        feet = t[..., 0] * np.linalg.norm(target - pts, axis=1)[:, None] <= feet_m
+        return np.asarray(np.all(nav | (gap <= 0.5 * self.cell_m) | feet, axis=1))
 
     def walk_to_points(self, points: FloatArray) -> FloatArray | None:
         """(W, H) walking distance (m) to the navigable cells holding any of (N, 3) points (their

@@ -32,7 +32,7 @@ from hsgm.planning.context import (
 )
 from hsgm.planning.decompose import decompose
 from hsgm.planning.floors import MIN_RISE_M, first_stairs, stair_distances, stair_points_toward, stairs_direction
-from hsgm.planning.frontier import FrontierMap, frontier_map, frontier_scores, without_visited
+from hsgm.planning.frontier import FEET_M, FrontierMap, frontier_map, frontier_scores, without_visited
 from hsgm.planning.goal import FinalGoal, final_goal
 from hsgm.planning.grounding import box_distance, box_distances, ground
 from hsgm.planning.lexicon import ROOM_OBJECTS
@@ -262,8 +262,12 @@ class HeuristicPlanner:
         cfg = self.config
         here = box_distance(ctx.pose.position, inst)
         where = f"final landmark {inst.label} #{inst.id} at {here:.1f} m"
-        if here <= cfg.final_stop_m:
+        fm = self._frontier_map
+        seen = fm is None or bool(fm.sees_box(ctx.pose.position, inst.center, inst.extent, FEET_M)[0])
+        if here <= cfg.final_stop_m and seen:
             return STOP, f"{where}: stopping"
+        if not seen:
+            where += " behind a wall"
         if self._goal_watch.update(inst.id, here) and here <= cfg.final_give_up_m:
             return STOP, f"{where}: no closer for {cfg.goal_patience} decisions, stopping"
         if ctx.max_steps is not None and ctx.step >= ctx.max_steps - cfg.stop_margin_steps:
@@ -308,7 +312,9 @@ class HeuristicPlanner:
         fm = self._frontier_map
         if fm is None or not ctx.waypoints:
             return None
-        field = fm.walk_to_box(inst.center, inst.extent, reach_m)
+        field = fm.walk_to_box(inst.center, inst.extent, reach_m, in_sight=True)
+        if field is None:
+            field = fm.walk_to_box(inst.center, inst.extent, reach_m)
         if field is None:
             return None
         here = fm.lookup(field, ctx.pose.position)[0]
