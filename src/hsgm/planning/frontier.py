@@ -83,23 +83,25 @@ class FrontierMap:
     def sees_box(
         self, points: FloatArray, center: FloatArray, extent: FloatArray, feet_m: float = 0.0, samples: int = 10
     ) -> npt.NDArray[np.bool_]:
-        """(N,) whether the straight line from each (N, 2+) point to the nearest point of a box
-        (xy of `center`, `extent`) runs over navigable cells only, but for its first `feet_m`
-        (`FEET_M` from the agent: the floor under it may be unmapped) and its last half cell
-        before the box: a wall or an unknown strip in between blocks it."""
+        """(N,) whether a straight line from each (N, 2+) point to the box (xy of `center`,
+        `extent`: to its nearest point, its centre or a face's middle) runs over navigable
+        cells only, but for its first `feet_m` (`FEET_M` from the agent: the floor under it may
+        be unmapped) and inside (or half a cell from) the box: a wall in between blocks all."""
         pts = np.atleast_2d(np.asarray(points, dtype=np.float64))[:, :2]
         half = 0.5 * np.asarray(extent, dtype=np.float64)[:2]
         c = np.asarray(center, dtype=np.float64)[:2]
-        target = np.clip(pts, c - half, c + half)
-        t = np.linspace(0.0, 1.0, samples)[None, :, None]
-        line = pts[:, None, :] + t * (target - pts)[:, None, :]  # (N, S, 2)
-        gap = np.linalg.norm(np.maximum(np.abs(line - c) - half, 0.0), axis=2)
+        faces = c + half * np.array([[0, 0], [1, 0], [-1, 0], [0, 1], [0, -1]], dtype=np.float64)
+        targets = np.concatenate([np.clip(pts, c - half, c + half)[:, None, :], np.broadcast_to(faces, (len(pts), 5, 2))], axis=1)
+        t = np.linspace(0.0, 1.0, samples)[None, None, :, None]
+        line = pts[:, None, None, :] + t * (targets - pts[:, None, :])[:, :, None, :]  # (N, T, S, 2)
+        gap = np.linalg.norm(np.maximum(np.abs(line - c) - half, 0.0), axis=-1)
         ij = np.floor(line / self.cell_m).astype(np.int64) - self.origin
-        inside = np.all((ij >= 0) & (ij < np.array(self.navigable.shape)), axis=2)
+        inside = np.all((ij >= 0) & (ij < np.array(self.navigable.shape)), axis=-1)
         nav = np.zeros(inside.shape, dtype=bool)
         nav[inside] = self.navigable[ij[inside][:, 0], ij[inside][:, 1]]
-        feet = t[..., 0] * np.linalg.norm(target - pts, axis=1)[:, None] <= feet_m
-        return np.asarray(np.all(nav | (gap <= 0.5 * self.cell_m) | feet, axis=1))
+        feet = t[..., 0] * np.linalg.norm(targets - pts[:, None, :], axis=-1)[:, :, None] <= feet_m
+        clear = np.all(nav | (gap <= 0.5 * self.cell_m) | feet, axis=2)
+        return np.asarray(clear.any(axis=1))
 
     def walk_to_points(self, points: FloatArray) -> FloatArray | None:
         """(W, H) walking distance (m) to the navigable cells holding any of (N, 3) points (their
