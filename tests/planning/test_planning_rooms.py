@@ -1,4 +1,5 @@
-"""Rooms of the mapped floor (cut at doorways) and the room an instruction names for its goal."""
+"""Rooms of the mapped floor (cut at doorways), the room an instruction names for its goal, and
+where the final landmark counts as reached: in sight of its box, not behind a wall or round it."""
 
 from __future__ import annotations
 
@@ -61,3 +62,12 @@ def test_a_cabinet_against_the_wall_is_not_reached_from_the_room_behind_it() -> 
     there = make_context("Stop near the cabinet.", pose=(*before, 0.0), points=[(-1.0, 1.7)],
                          objects=[cabinet], geometric=two_rooms(), trajectory=np.array([[-2.9, 0.5, 0.0]]))
     assert HeuristicPlanner().decide(there).action == STOP
+
+
+def test_at_the_edge_of_reach_the_agent_stops_rather_than_walk_round_to_the_far_side() -> None:
+    chest = instance(1, "chest_of_drawers", (2.0, 1.0))  # box x in [1.7, 2.3], in the right room
+    far_side = [(2.9, 1.0)]  # 0.6 m from the box, but round it
+    ctx = make_context("Stop at the dresser.", pose=(0.6, 1.0, 0.0), points=far_side, objects=[chest],
+                       geometric=two_rooms(), trajectory=np.array([[-2.9, 0.5, 0.0]]))
+    decision = HeuristicPlanner().decide(ctx)
+    assert decision.action == STOP and "no walk gets nearer" in decision.thought

@@ -275,10 +275,12 @@ class HeuristicPlanner:
         pos = ctx.waypoint_positions()
         if len(pos) == 0:
             return (STOP if here <= cfg.final_settle_m else LEFT), f"{where}, no waypoints"
-        walk = self._closer_by_walking(ctx, inst, cfg.final_stop_m)
-        if walk is not None:
-            k = ctx.waypoints[walk[0]].id
-            return PlannerAction.to_waypoint(k), f"{where}; waypoint {k} is {walk[1]:.1f} m walk from it"
+        best, walk, own = self._closer_by_walking(ctx, inst, cfg.final_stop_m)
+        if best is not None:
+            k = ctx.waypoints[best].id
+            return PlannerAction.to_waypoint(k), f"{where}; waypoint {k} is {walk:.1f} m walk from it"
+        if seen and here <= cfg.final_settle_m and own <= cfg.improve_m:
+            return STOP, f"{where}: no walk gets nearer, stopping"  # not round it to its far side
         dist = box_distances(pos, inst)
         i = int(np.argmin(dist - 0.05 * self._novelty(ctx, pos)))
         if dist[i] > here - cfg.improve_m:
@@ -306,23 +308,24 @@ class HeuristicPlanner:
 
     def _closer_by_walking(
         self, ctx: DecisionContext, inst: SemanticInstance, reach_m: float
-    ) -> tuple[int, float] | None:
-        """(index, walk in m) of the waypoint with the shortest walk (over the mapped floor) to
-        within `reach_m` of `inst`, when that walk is shorter than the agent's own; else None."""
+    ) -> tuple[int | None, float, float]:
+        """Over the mapped floor, to within `reach_m` of `inst` (where it is in sight): (index of
+        the waypoint with the shortest walk, when that is shorter than the agent's own, else None;
+        that walk in m; the agent's own walk in m, inf when unknown)."""
         fm = self._frontier_map
         if fm is None or not ctx.waypoints:
-            return None
+            return None, np.inf, np.inf
         field = fm.walk_to_box(inst.center, inst.extent, reach_m, in_sight=True)
         if field is None:
             field = fm.walk_to_box(inst.center, inst.extent, reach_m)
         if field is None:
-            return None
-        here = fm.lookup(field, ctx.pose.position)[0]
+            return None, np.inf, np.inf
+        here = float(fm.lookup(field, ctx.pose.position)[0])
         walk = fm.lookup(field, ctx.waypoint_positions())
         if not np.isfinite(here) or not np.any(np.isfinite(walk)):
-            return None
+            return None, np.inf, here
         i = int(np.argmin(walk))
-        return (i, float(walk[i])) if walk[i] < here - self.config.improve_m else None
+        return (i if walk[i] < here - self.config.improve_m else None), float(walk[i]), here
 
     def _vln(self, ctx: DecisionContext) -> tuple[PlannerAction, str]:
         self._remember_start(ctx)
@@ -604,10 +607,10 @@ class HeuristicPlanner:
         pos = ctx.waypoint_positions()
         if len(pos) == 0:
             return LEFT, f"{category} at {here:.1f} m but no waypoints: turning"
-        walk = self._closer_by_walking(ctx, inst, self.config.objectnav_stop_m)
-        if walk is not None:
-            k = ctx.waypoints[walk[0]].id
-            return PlannerAction.to_waypoint(k), f"{category} seen; waypoint {k} is {walk[1]:.1f} m walk from it"
+        best, walk, _ = self._closer_by_walking(ctx, inst, self.config.objectnav_stop_m)
+        if best is not None:
+            k = ctx.waypoints[best].id
+            return PlannerAction.to_waypoint(k), f"{category} seen; waypoint {k} is {walk:.1f} m walk from it"
         dist = box_distances(pos, inst)
         i = int(np.argmin(dist))
         if dist[i] > here - self.config.improve_m:
