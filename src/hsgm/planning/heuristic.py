@@ -31,7 +31,7 @@ from hsgm.planning.context import (
     PlannerAction,
 )
 from hsgm.planning.decompose import decompose
-from hsgm.planning.floors import MIN_RISE_M, first_stairs, stair_distances, stair_points_toward, stairs_direction
+from hsgm.planning.floors import MIN_RISE_M, first_stairs, stair_points_toward, stairs_direction
 from hsgm.planning.frontier import FEET_M, FrontierMap, frontier_map, frontier_scores, without_visited
 from hsgm.planning.goal import FinalGoal, final_goal
 from hsgm.planning.grounding import box_distance, box_distances, ground
@@ -590,7 +590,7 @@ class HeuristicPlanner:
         inst = ground(ctx.semantic, ctx.pose.position, ctx.floor_index, landmark=category)
         key = (ctx.episode_id, ctx.object_goal, ctx.floor_index)
         if all(k[:2] != key[:2] for k in self._floor_decisions):
-            self._floor_decisions, self._faced = {}, -1  # a new episode
+            self._floor_decisions, self._faced, self._feet = {}, -1, {}  # a new episode
             self._goal_watch.reset()
         self._floor_decisions[key] = self._floor_decisions.get(key, 0) + 1
         if inst is None or not self._on_this_floor(ctx, inst):
@@ -631,18 +631,16 @@ class HeuristicPlanner:
         return -0.5 <= bottom <= 2.0
 
     def _take_stairs(self, ctx: DecisionContext) -> tuple[PlannerAction, str] | None:
-        """The waypoint that leads onto the mapped stairs (toward the other floor); None when none are mapped."""
+        """Along the mapped flight toward the other floor (`_to_stairs`); None when no flight is
+        mapped or there are no waypoints."""
         geo = ctx.geometric
         sign = None if geo is None else stairs_direction(geo)
-        pos = ctx.waypoint_positions()
-        if geo is None or sign is None or len(pos) == 0:
+        if sign is None or not ctx.waypoints:
             return None
-        to_stairs = np.minimum(stair_distances(geo, pos), 10.0)
-        rise = sign * (pos[:, 2] - ctx.pose.position[2])
-        unvisited = np.array([not w.visited for w in ctx.waypoints], dtype=np.float64)
-        score = -to_stairs + 4.0 * np.clip(rise, -0.5, 1.0) + self._novelty(ctx, pos) + unvisited
-        k = ctx.waypoints[int(np.argmax(score))].id
-        return PlannerAction.to_waypoint(k), f"waypoint {k} leads {'up' if sign > 0 else 'down'} the stairs"
+        foot = self._flight_foot(ctx, sign)
+        if len(foot) == 0:
+            return None
+        return self._to_stairs(ctx, foot, sign)
 
     # -------------------------------------------------------------- scoring
     def _bearings(self, ctx: DecisionContext) -> FloatArray:
