@@ -1,12 +1,16 @@
 """The embedded rule-based planner: no network, no weights (world frame, metres, radians).
 
-VLN: the instruction's landmarks are grounded together as one ordered chain (`chain.py`);
-once the chain reaches the final landmark (every landmark still ahead assigned), the agent
-walks to that instance and STOPs every remaining subtask within ~1 m of it. Until then it
-follows the parsed directives of the in-progress subtask as direction hints under tight
-budgets (decisions per directive and per subtask, steps per subtask); landmarks are grounded
-to semantic instances (rooms through their typical objects); a local waypoint is chosen by
-direction, landmark proximity, novelty and the walk to the nearest frontier (`frontier.py`).
+VLN: the instruction's landmarks are grounded together as one ordered chain (`chain.py`;
+a final instance outside the room the instruction names costs extra, `rooms.py`); once the
+chain reaches the final landmark (every landmark still ahead assigned), the agent walks to
+that instance and STOPs every remaining subtask within ~1 m of it, where it sees its box.
+An instruction that takes the stairs is driven to the flight as soon as it is mapped, and
+up (down) it (`_stairs_plan`). Otherwise the agent follows the parsed directives of the
+in-progress subtask as direction hints under tight budgets (decisions per directive and per
+subtask, steps per subtask); landmarks are grounded to semantic instances (rooms through
+their typical objects); a local waypoint is chosen by direction, landmark proximity, novelty
+and the walk to the nearest frontier (`frontier.py`); waypoints the follower failed to reach
+are not offered again (`stall.FailedChoices`).
 ObjectNav: explores the same way until the target category is mapped on this floor (else,
 after a budget, takes the mapped stairs, `floors.py`), then goes to it and stops close to it.
 """
