@@ -124,6 +124,7 @@ class HeuristicPlanner:
         self._frontier: FloatArray = np.zeros((0, 2))
         self._frontier_map: FrontierMap | None = None
         self._goal: FinalGoal | None = None  # the instruction's final landmark, read once per decision
+        self._stairs_at: tuple[int, float] | None = None  # its first stairs directive (`first_stairs`), ditto
         self._floor_decisions: dict[tuple[object, ...], int] = {}  # ObjectNav: decisions per (episode, floor)
         self._goal_watch = StallWatch(self.config.improve_m, self.config.goal_patience)  # keyed by goal id
         self._faced = -1  # the goal id the agent last turned to face
@@ -144,7 +145,9 @@ class HeuristicPlanner:
             )
         fm = frontier_map(ctx.geometric) if ctx.geometric is not None else None
         self._frontier_map = None if fm is None else without_visited(fm, ctx.trajectory)
-        self._goal = final_goal(ctx.subtasks or (ctx.subtask,)) if ctx.task == "vln" else None
+        subtasks = ctx.subtasks or (ctx.subtask,)
+        self._goal = final_goal(subtasks) if ctx.task == "vln" else None
+        self._stairs_at = first_stairs(subtasks) if ctx.task == "vln" else None
         self._frontier = np.zeros((0, 2)) if self._frontier_map is None else self._frontier_map.cells
         self._failed.observe((ctx.episode_id, ctx.instruction), ctx.trajectory)
         ctx = self._usable(ctx)
@@ -170,9 +173,8 @@ class HeuristicPlanner:
         if len(pos) == 0:
             return ctx
         keep = self._failed.usable(pos)
-        found = first_stairs(ctx.subtasks or (ctx.subtask,)) if ctx.task == "vln" else None
-        if found is not None and self._episode == (ctx.episode_id, ctx.instruction):
-            sign = found[1]
+        if self._stairs_at is not None and self._episode == (ctx.episode_id, ctx.instruction):
+            sign = self._stairs_at[1]
             if sign * (ctx.pose.position[2] - self._start[2]) >= 0.5 * self.config.floor_change_m:
                 keep &= sign * (pos[:, 2] - ctx.pose.position[2]) > -self.config.back_down_m
         if keep.all() or not keep.any():
@@ -339,7 +341,7 @@ class HeuristicPlanner:
         stairs = self._stairs_plan(ctx)
         if stairs is not None:
             return stairs
-        if self._arrival is None and first_stairs(ctx.subtasks or (ctx.subtask,)) and self._left_start_floor(ctx):
+        if self._arrival is None and self._stairs_at is not None and self._left_start_floor(ctx):
             self._arrival = ctx.pose.position.copy()
         p = self._state(ctx)
         p.decisions += 1
@@ -370,10 +372,9 @@ class HeuristicPlanner:
         and a subtask is closed before its step budget runs out (backtracking would walk back).
         None: no stairs in the instruction, the floor already changed, or the search is over.
         """
-        found = first_stairs(ctx.subtasks or (ctx.subtask,))
-        if found is None or self._left_start_floor(ctx) or ctx.step >= self._search_end(ctx):
+        if self._stairs_at is None or self._left_start_floor(ctx) or ctx.step >= self._search_end(ctx):
             return None
-        index, sign = found
+        index, sign = self._stairs_at
         way = "up" if sign > 0 else "down"
         foot = self._flight_foot(ctx, sign)
         if ctx.subtask_index < index:
