@@ -107,6 +107,7 @@ def _phrase_pattern(phrases: list[str]) -> re.Pattern[str]:
 _NOUNS = {**ROOM_SYNONYMS, **OBJECT_SYNONYMS}
 _NOUN_RE = _phrase_pattern(list(_NOUNS))
 _COLOR_RE = re.compile(r"\b(" + "|".join(sorted(COLOR_WORDS, key=len, reverse=True)) + r")\b", re.I)
+_IN_THE = re.compile(r"\s+(?:in|inside|of)\s+(?:the\s+|this\s+|that\s+)?", re.IGNORECASE)  # "X in the ROOM"
 
 
 @dataclass(frozen=True)
@@ -155,17 +156,11 @@ def find_mentions(text: str) -> list[Mention]:
         prev = out[-1] if out else None
         if prev and prev.landmark is None and m.landmark and not text[prev.end : m.start].strip():
             out[-1] = Mention(prev.start, m.end, m.landmark, prev.room, m.qualifier or prev.qualifier)
-        elif prev and prev.landmark and prev.room is None and m.landmark is None and m.room:
-            if _IN_THE.fullmatch(text, prev.end, m.start):  # "the cabinet in the bedroom"
-                out[-1] = Mention(prev.start, m.end, prev.landmark, m.room, prev.qualifier)
-            else:
-                out.append(m)
+        elif prev and prev.landmark and prev.room is None and m.room and _IN_THE.fullmatch(text, prev.end, m.start):
+            out[-1] = Mention(prev.start, m.end, prev.landmark, m.room, prev.qualifier)  # "the cabinet in the bedroom"
         else:
             out.append(m)
     return out
-
-
-_IN_THE = re.compile(r"\s+(?:in|inside|of)\s+(?:the\s+|this\s+|that\s+)?", re.IGNORECASE)
 
 
 def _colour_before(text: str, noun_start: int) -> tuple[int, str | None]:
