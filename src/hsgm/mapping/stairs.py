@@ -155,7 +155,7 @@ def stair_cells(
     columns = _to_columns(cells.reshape(ch, cw), block)
     if win is not None:
         columns[win] |= part
-    if confirmed is not None:  # hysteresis: only a failed plane test removes a confirmed column
+    if confirmed is not None:  # hysteresis: only a failed plane or ladder test removes a confirmed column
         columns |= confirmed & _to_columns(_not_contradicted(labels, plane_ok & climbs), block)
     return columns
 
@@ -219,9 +219,10 @@ def _flights(
 
     `keep`: clusters passing every other test; `held`: clusters kept by hysteresis.
     Returns the final keep per label, whether each label's treads climb from the floor
-    (`_ladder_reach`; True for non-candidates, which are not tested), and the columns of the kept flights' treads and
-    landings as a mask over a window of the grid (None: no candidate). All of it works
-    on the window around the candidates' cells, padded by both reaches.
+    (`_climbs`; True for non-candidates, which are not tested), and the columns of the
+    kept flights' treads and landings as a mask over a window of the grid (None: no
+    candidate). All of it works on the window around the candidates' cells, padded by
+    both reaches.
     """
     cand = np.where((keep | held)[labels], labels, 0)
     if not cand.any():
@@ -468,7 +469,7 @@ def _ladder_reach(
     A level is a height held by at least `min_tread_columns` tread columns (stray tops are no tread).
     """
     reach = np.zeros(n)
-    i, j = np.nonzero(treads)
+    i, j = np.nonzero((treads > 0) & (up_top != NO_MAX))
     if not len(i):
         return reach
     lab = treads[i, j].astype(np.int64)
@@ -481,7 +482,7 @@ def _ladder_reach(
         for level in z_u[lab_u == label]:  # ascending
             if level - top > riser:
                 break
-            top = max(top, int(level))
+            top = int(level)
         reach[label] = top * voxel_size
     return reach
 
