@@ -6,8 +6,10 @@ from __future__ import annotations
 import numpy as np
 from planning_builders import instance, make_context, two_rooms
 
-from hsgm.planning import STOP, HeuristicPlanner, PlannerAction
+from hsgm.mapping.layers import SemanticInstance
+from hsgm.planning import STOP, HeuristicPlanner, PlannerAction, decompose
 from hsgm.planning.frontier import frontier_map
+from hsgm.planning.goal import final_goal
 from hsgm.planning.heuristic import HeuristicConfig
 from hsgm.planning.rooms import instance_room_types, room_map
 
@@ -47,6 +49,39 @@ def test_the_goal_is_the_instance_in_the_room_the_instruction_names() -> None:
 
     assert "cabinet #1" in goal_of("Stop near the cabinet.")  # the nearer one
     assert "cabinet #2" in goal_of("Stop near the cabinet in the bedroom.")
+
+
+def test_the_goal_lies_in_the_room_named_or_last_entered() -> None:
+    def room_of(text: str) -> str | None:
+        goal = final_goal(tuple(decompose(text)))
+        assert goal is not None, text
+        return goal.room
+
+    assert room_of("Stop near the cabinet in the bedroom.") == "bedroom"
+    assert room_of("Walk through the doorway into the bedroom, and wait by the black cupboard.") == "bedroom"
+    assert room_of("Enter the bedroom. Pass the bed, and stop near the tan cabinet.") == "bedroom"
+    assert room_of("Enter the bedroom. Exit the bedroom and stop at the table.") is None
+    assert room_of("Enter the kitchen, go through the door and stop at the table.") is None
+    assert room_of("Go up the stairs into the bedroom and stop at the table.") == "bedroom"
+    assert room_of("Enter the bedroom, go up the stairs and stop at the table.") is None
+    assert room_of("Walk past the sofa and stop near the cabinet.") is None
+
+
+def test_the_agent_commits_to_a_goal_only_in_its_room_until_late() -> None:
+    text = "Walk into the bedroom and stop near the cabinet."
+    in_living_room = instance(1, "cabinet", (-0.3, 0.3))
+    bed, in_bedroom = instance(3, "bed", (2.0, 1.5)), instance(2, "cabinet", (2.6, 0.3))
+    planner = HeuristicPlanner(HeuristicConfig(start_exclude_m=1.0))
+
+    def thought(objects: list[SemanticInstance], step: int = 10) -> str:
+        ctx = make_context(text, pose=(-2.9, 0.2, 0.0), points=[(-1.0, 1.0), (1.0, 1.7)], objects=objects,
+                           geometric=two_rooms(), step=step, max_steps=500)
+        return planner.decide(ctx).thought
+
+    assert "final landmark" not in thought([in_living_room, bed])  # the bedroom is mapped; no cabinet in it yet
+    assert "final landmark" not in thought([in_living_room])  # no bedroom is mapped yet
+    assert "cabinet #2" in thought([in_living_room, bed, in_bedroom])
+    assert "final landmark cabinet #1" in thought([in_living_room, bed], step=400)  # late: the best there is
 
 
 def test_a_cabinet_against_the_wall_is_not_reached_from_the_room_behind_it() -> None:

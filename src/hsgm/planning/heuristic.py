@@ -212,7 +212,9 @@ class HeuristicPlanner:
 
         The best chain must assign every landmark, except those of subtasks the directives
         have already left behind (not seen there: missed, or named loosely) whose category
-        differs from the goal's; late in the episode the best chain is taken as it is.
+        differs from the goal's, and its final instance must lie in the room the goal lies in
+        (`FinalGoal.room`), when that room is known by its objects; late in the episode the
+        best chain is taken as it is.
         """
         goal = self._goal
         if goal is None:
@@ -226,7 +228,7 @@ class HeuristicPlanner:
             for i in instances
             if box_distance(self._start, i) < self.config.start_exclude_m or not self._on_this_floor(ctx, i)
         )
-        elsewhere = self._outside_named_room(ctx, goal.directive)
+        elsewhere = self._outside_goal_room(ctx, goal)
         match = match_chain(
             links, instances, self._start, self._start_floor, self.config.skip_cost_m, not_goal, elsewhere
         )
@@ -243,16 +245,18 @@ class HeuristicPlanner:
             for link, inst in zip(links, match.instances, strict=True)
             if inst is None and (link.subtask_index >= ctx.subtask_index or link.category == links[-1].category)
         ]
-        if blocking and not late:
-            return None  # a landmark still ahead is unseen, or the goal may be the one an unseen mention meant
+        if (blocking or match.final.id in elsewhere) and not late:
+            return None  # a landmark still ahead is unseen, or the goal's room is not mapped yet
         return goal, match.final
 
-    def _outside_named_room(self, ctx: DecisionContext, d: Directive) -> dict[int, float]:
-        """Instance id -> `room_penalty_m` for the mapped instances of `d`'s landmark that do not
-        share a room (`rooms.py`) with the typical objects of the room `d` names ("the cabinet
-        in the bedroom"); empty when it names none, or one without typical objects (a hallway)."""
+    def _outside_goal_room(self, ctx: DecisionContext, goal: FinalGoal) -> dict[int, float]:
+        """Instance id -> `room_penalty_m` for the mapped instances of the goal's landmark that do
+        not share a room (`rooms.py`) with the typical objects of the room the goal lies in ("the
+        cabinet in the bedroom"); empty when that is unknown, or a room without typical objects
+        (a hallway)."""
         fm = self._frontier_map
-        if d.room is None or not ROOM_OBJECTS.get(d.room) or fm is None:
+        room, d = goal.room, goal.directive
+        if room is None or not ROOM_OBJECTS.get(room) or fm is None:
             return {}
         rooms = room_map(fm)
         if rooms is None:
@@ -260,7 +264,7 @@ class HeuristicPlanner:
         here = [i for i in ctx.semantic.instances if i.floor_index == ctx.floor_index]
         types = instance_room_types(rooms, here)
         cfg = self.config
-        return {i.id: cfg.room_penalty_m for i in here if i.label == d.landmark and d.room not in types[i.id]}
+        return {i.id: cfg.room_penalty_m for i in here if i.label == d.landmark and room not in types[i.id]}
 
     def _head_for_goal(self, ctx: DecisionContext, inst: SemanticInstance) -> tuple[PlannerAction, str]:
         """Go to the waypoint nearest the final landmark; STOP (every subtask left) once close,
