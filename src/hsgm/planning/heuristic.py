@@ -36,12 +36,13 @@ from hsgm.planning.context import (
 )
 from hsgm.planning.decompose import decompose
 from hsgm.planning.floors import MIN_RISE_M, first_stairs, stair_points_toward, stairs_direction
-from hsgm.planning.frontier import FEET_M, FrontierMap, frontier_map, frontier_scores, without_visited
+from hsgm.planning.frontier import FEET_M, FrontierMap, frontier_map, without_visited
 from hsgm.planning.goal import FinalGoal, final_goal
 from hsgm.planning.grounding import box_distance, box_distances, ground
 from hsgm.planning.lexicon import ROOM_OBJECTS
 from hsgm.planning.parse import ground_word, looks_english
 from hsgm.planning.rooms import instance_room_types, room_map
+from hsgm.planning.scoring import ScoreWeights, bearings, explore_scores, novelty, waypoint_scores
 from hsgm.planning.stall import FailedChoices, StallWatch
 from hsgm.planning.subtasks import STOP_KINDS, TURN_KINDS, Directive, DirectiveKind, Subtask
 from hsgm.scenes.categories import STRUCTURE
@@ -87,12 +88,7 @@ class HeuristicConfig:
     objectnav_settle_m: float = 0.8  # ...or this close when no waypoint gets closer (view points: <= 1 m)
     objectnav_give_up_m: float = 1.0  # ...or this close after `goal_patience` decisions without progress
     objectnav_floor_decisions: int = 10  # ObjectNav: target unseen after this many decisions on a floor: take the stairs
-    w_direction: float = 1.0  # weight of agreement with the wanted bearing
-    w_novelty: float = 1.0  # weight of distance from the past path (capped at 2 m)
-    w_unvisited: float = 0.5  # bonus of an unvisited waypoint
-    w_distance: float = 0.3  # weight of the step length (capped at 3 m)
-    w_frontier: float = 1.0  # weight of the frontier cells (unexplored space) near a waypoint
-    w_frontier_path: float = 0.5  # exploring: penalty per metre of walk from a waypoint to the nearest frontier
+    weights: ScoreWeights = field(default_factory=ScoreWeights)  # of the waypoint score (`scoring.py`)
 
 
 @dataclass
@@ -121,7 +117,6 @@ class HeuristicPlanner:
         self._episode: tuple[object, ...] | None = None
         self._start: FloatArray = np.zeros(3)  # where the episode began
         self._start_floor = 0  # the active floor index at the episode's first decision
-        self._frontier: FloatArray = np.zeros((0, 2))
         self._frontier_map: FrontierMap | None = None
         self._goal: FinalGoal | None = None  # the instruction's final landmark, read once per decision
         self._stairs_at: tuple[int, float] | None = None  # its first stairs directive (`first_stairs`), ditto
@@ -148,7 +143,6 @@ class HeuristicPlanner:
         subtasks = ctx.subtasks or (ctx.subtask,)
         self._goal = final_goal(subtasks) if ctx.task == "vln" else None
         self._stairs_at = first_stairs(subtasks) if ctx.task == "vln" else None
-        self._frontier = np.zeros((0, 2)) if self._frontier_map is None else self._frontier_map.cells
         self._failed.observe((ctx.episode_id, ctx.instruction), ctx.trajectory)
         ctx = self._usable(ctx)
         if ctx.task == "objectnav":
@@ -292,7 +286,7 @@ class HeuristicPlanner:
         if seen and here <= cfg.final_settle_m and own <= cfg.improve_m:
             return STOP, f"{where}: no walk gets nearer, stopping"  # not round it to its far side
         dist = box_distances(pos, inst)
-        i = int(np.argmin(dist - 0.05 * self._novelty(ctx, pos)))
+        i = int(np.argmin(dist - 0.05 * novelty(ctx, pos)))
         if dist[i] > here - cfg.improve_m:
             turn = self._face_once(ctx, inst)
             if turn is not None:
@@ -325,13 +319,13 @@ class HeuristicPlanner:
         fm = self._frontier_map
         if fm is None or not ctx.waypoints:
             return None, np.inf, np.inf
-        field = fm.walk_to_box(inst.center, inst.extent, reach_m, in_sight=True)
-        if field is None:
-            field = fm.walk_to_box(inst.center, inst.extent, reach_m)
-        if field is None:
+        to_box = fm.walk_to_box(inst.center, inst.extent, reach_m, in_sight=True)
+        if to_box is None:
+            to_box = fm.walk_to_box(inst.center, inst.extent, reach_m)
+        if to_box is None:
             return None, np.inf, np.inf
-        here = float(fm.lookup(field, ctx.pose.position)[0])
-        walk = fm.lookup(field, ctx.waypoint_positions())
+        here = float(fm.lookup(to_box, ctx.pose.position)[0])
+        walk = fm.lookup(to_box, ctx.waypoint_positions())
         if not np.isfinite(here) or not np.any(np.isfinite(walk)):
             return None, np.inf, here
         i = int(np.argmin(walk))
@@ -420,18 +414,18 @@ class HeuristicPlanner:
         if len(pos) == 0:
             return LEFT, f"no waypoints: looking around for the stairs {way}"
         rise = 4.0 * np.clip(sign * (pos[:, 2] - ctx.pose.position[2]), -0.5, 1.0)
-        novelty = 0.5 * self._novelty(ctx, pos)
+        fresh = 0.5 * novelty(ctx, pos)
         geo = ctx.geometric
         if geo is not None and sign * (ctx.pose.position[2] - geo.floor_height) >= MIN_RISE_M:
-            k = ctx.waypoints[int(np.argmax(rise + novelty))].id
+            k = ctx.waypoints[int(np.argmax(rise + fresh))].id
             return PlannerAction.to_waypoint(k), f"on the stairs {way}: waypoint {k}"
         fm = self._frontier_map
-        field = None if fm is None or len(foot) == 0 else fm.walk_to_points(foot)
-        if fm is None or field is None:
+        to_foot = None if fm is None or len(foot) == 0 else fm.walk_to_points(foot)
+        if fm is None or to_foot is None:
             k = ctx.waypoints[int(np.argmax(self._explore_scores(ctx, None) + rise))].id
             return PlannerAction.to_waypoint(k), f"the stairs {way} are not mapped: exploring, waypoint {k}"
-        walk = np.minimum(fm.lookup(field, pos), 20.0)
-        i = int(np.argmax(rise - walk + novelty))
+        walk = np.minimum(fm.lookup(to_foot, pos), 20.0)
+        i = int(np.argmax(rise - walk + fresh))
         k = ctx.waypoints[i].id
         return PlannerAction.to_waypoint(k), f"to the stairs {way}: waypoint {k} is {walk[i]:.1f} m walk from the flight"
 
@@ -543,12 +537,12 @@ class HeuristicPlanner:
             if approached is not None:
                 return approached
         p.turned = True
-        bearings = self._bearings(ctx)
+        off = bearings(ctx)
         if d.kind is K.TURN_AROUND:
-            side = np.abs(bearings) >= np.deg2rad(cfg.side_max_deg)
+            side = np.abs(off) >= np.deg2rad(cfg.side_max_deg)
         else:
             sign = 1.0 if d.kind is K.TURN_LEFT else -1.0
-            b = sign * bearings
+            b = sign * off
             side = (b >= np.deg2rad(cfg.side_min_deg)) & (b <= np.deg2rad(cfg.side_max_deg))
         if not np.any(side):
             return _TURN_ACTION[d.kind], "no waypoint on that side: turning in place"
@@ -578,7 +572,7 @@ class HeuristicPlanner:
         if len(pos) == 0:
             return LEFT, f"{where}, no waypoints: turning"
         dist = box_distances(pos, inst)
-        order = dist - 0.05 * self._novelty(ctx, pos)
+        order = dist - 0.05 * novelty(ctx, pos)
         i = int(np.argmin(order))
         if dist[i] > here - cfg.improve_m:
             if complete and here <= cfg.reach_distance_m + cfg.room_distance_m:
@@ -652,38 +646,13 @@ class HeuristicPlanner:
         return self._to_stairs(ctx, foot, sign)
 
     # -------------------------------------------------------------- scoring
-    def _bearings(self, ctx: DecisionContext) -> FloatArray:
-        """(K,) bearing (rad, + left) of each waypoint relative to the agent's heading."""
-        pos = ctx.waypoint_positions()
-        if len(pos) == 0:
-            return np.zeros(0)
-        rel = pos[:, :2] - ctx.pose.position[:2]
-        ang = np.arctan2(rel[:, 1], rel[:, 0]) - ctx.pose.yaw
-        return np.asarray((ang + np.pi) % (2 * np.pi) - np.pi)
-
-    def _novelty(self, ctx: DecisionContext, pos: FloatArray) -> FloatArray:
-        """(K,) distance (m, capped at 2) from each waypoint to the past path."""
-        traj = np.asarray(ctx.trajectory, dtype=np.float64).reshape(-1, 3)
-        if len(traj) == 0:
-            return np.full(len(pos), 2.0)
-        d = np.linalg.norm(pos[:, None, :2] - traj[None, ::2, :2], axis=2).min(axis=1)
-        return np.asarray(np.minimum(d, 2.0))
-
     def _scores(self, ctx: DecisionContext, bearing: float | None) -> FloatArray:
-        """(K,) exploration score: wanted direction, novelty, unvisited, step length."""
-        cfg = self.config
-        pos = ctx.waypoint_positions()
-        reach = np.linalg.norm(pos[:, :2] - ctx.pose.position[:2], axis=1)
-        unvisited = np.array([not w.visited for w in ctx.waypoints], dtype=np.float64)
-        score = (
-            cfg.w_novelty * self._novelty(ctx, pos)
-            + cfg.w_unvisited * unvisited
-            + cfg.w_distance * np.minimum(reach, 3.0)
-            + cfg.w_frontier * frontier_scores(self._frontier, pos)
-        )
-        if bearing is not None:
-            score += cfg.w_direction * 2.0 * np.cos(self._bearings(ctx) - bearing)
-        return np.asarray(score)
+        """(K,) `scoring.waypoint_scores` with this planner's weights and frontier."""
+        return waypoint_scores(ctx, self.config.weights, self._frontier_map, bearing)
+
+    def _explore_scores(self, ctx: DecisionContext, bearing: float | None) -> FloatArray:
+        """(K,) `scoring.explore_scores` with this planner's weights and frontier."""
+        return explore_scores(ctx, self.config.weights, self._frontier_map, bearing)
 
     def _explore(
         self, ctx: DecisionContext, bearing: float | None, away_from: SemanticInstance | None = None
@@ -696,11 +665,3 @@ class HeuristicPlanner:
             score += 0.5 * np.minimum(box_distances(ctx.waypoint_positions(), away_from), 4.0)
         k = ctx.waypoints[int(np.argmax(score))].id
         return PlannerAction.to_waypoint(k), f"exploring: waypoint {k}"
-
-    def _explore_scores(self, ctx: DecisionContext, bearing: float | None) -> FloatArray:
-        """(K,) `_scores` less the walk from each waypoint to the nearest frontier."""
-        score = self._scores(ctx, bearing)
-        if self._frontier_map is not None and len(self._frontier):
-            walk = self._frontier_map.distances(ctx.waypoint_positions())
-            score -= self.config.w_frontier_path * np.minimum(walk, 20.0)
-        return score
