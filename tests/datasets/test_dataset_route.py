@@ -34,6 +34,18 @@ def test_rooms_turns_and_landmarks_of_a_known_route() -> None:
     assert kinds(route)[-1] == "goal"
 
 
+def test_a_landmark_behind_a_wall_is_neither_passed_nor_the_goals() -> None:
+    # up the living room beside the partition wall, then west: the kitchen's plant (x 4.2..4.7,
+    # y 3.4..3.9) is 0.7 m from the walk, but on the other side of the wall
+    path = np.array([[3.5, 0.5, 0.0], [3.5, 3.6, 0.0], [1.0, 2.6, 0.0]])
+    route = read_route(two_room_house(), path)
+    named = [e.landmark.category for e in route.events if e.landmark is not None]
+    assert "plant" not in named and "sofa" in named
+    assert route.goal_landmark is not None and route.goal_landmark.category == "sofa"
+    near_wall = read_route(two_room_house(), np.array([[1.0, 0.5, 0.0], [3.5, 3.4, 0.0]]))
+    assert near_wall.goal_landmark is not None and near_wall.goal_landmark.category == "sofa"  # not the plant
+
+
 def test_start_turn_follows_the_start_heading() -> None:
     scene = two_room_house()
     assert read_route(scene, LIVING_TO_KITCHEN, start_yaw=np.pi).events[0].direction == "around"

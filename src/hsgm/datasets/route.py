@@ -37,13 +37,14 @@ class RouteConfig:
 
 @dataclass(frozen=True)
 class Landmark:
-    """An object an instruction can name: category, colour name (or None), its room type."""
+    """An object an instruction can name: category, colour name (or None), its room type and id."""
 
     instance_id: int
     category: str
     color: str | None
     room: str | None
     size_m: float  # largest box extent
+    room_id: int | None = None  # the scene room it stands in (None: none)
 
 
 @dataclass(frozen=True)
@@ -197,7 +198,7 @@ def landmarks(scene: Scene) -> tuple[list[Landmark], FloatArray]:
         if size < 0.25:
             continue
         room = rooms.get(inst.room_id) if inst.room_id is not None else None
-        items.append(Landmark(iid, inst.category, inst.color_name, room, size))
+        items.append(Landmark(iid, inst.category, inst.color_name, room, size, inst.room_id))
         boxes.append(box)
     return items, np.array(boxes).reshape(-1, 2, 3)
 
@@ -210,7 +211,7 @@ def box_distance_xy(pts: FloatArray, boxes: FloatArray) -> FloatArray:
     return np.asarray(np.linalg.norm(gap, axis=2))
 
 
-def same_level(pts: FloatArray, boxes: FloatArray) -> FloatArray:
+def same_level(pts: FloatArray, boxes: FloatArray) -> npt.NDArray[np.bool_]:
     """Whether each box (K) spans the storey of each point (M)."""
     z = pts[:, None, 2]
     return np.asarray((boxes[None, :, 0, 2] < z + 1.8) & (boxes[None, :, 1, 2] > z + 0.05))
@@ -229,8 +230,8 @@ def read_route(
     """
     pts, s = densify(path)
     names = {r.id: r.type for r in scene.rooms}
-    ids = room_ids_along(scene, pts)
-    ids[_on_stairs(pts, s, cfg)] = -1  # stairs belong to no room: leave below, enter on top
+    rooms = room_ids_along(scene, pts)  # where each point stands, for what it can see
+    ids = np.where(_on_stairs(pts, s, cfg), -1, rooms)  # stairs belong to no room: leave below, enter on top
     runs = room_runs(ids, s, cfg.min_room_run_m)
     events: list[RouteEvent] = []
     for (ra, _, end_a), (rb, start_b, _) in pairwise(runs):
@@ -248,9 +249,9 @@ def read_route(
         events.append(RouteEvent("stairs", st, direction=direction))
         events = [_exit_before(e, st) for e in events]
     items, boxes = landmarks(scene)
-    goal_lm = _goal_landmark(pts[-1], items, boxes, cfg)
-    events.extend(_passed(pts, s, items, boxes, goal_lm, cfg))
-    start_lms = _near(pts[0], items, boxes, 3.0)
+    goal_lm = _goal_landmark(pts[-1], int(rooms[-1]), items, boxes, cfg)
+    events.extend(_passed(pts, s, rooms, items, boxes, goal_lm, cfg))
+    start_lms = _near(pts[0], int(rooms[0]), items, boxes, 3.0)
     start_room = names[runs[0][0]] if runs else None
     goal_room = names[runs[-1][0]] if runs else None
     floor_pts = floors_of(scene, pts[[0, -1], 2])
@@ -300,31 +301,45 @@ def _room_at(runs: list[tuple[int, float, float]], names: dict[int, str], s: flo
     return None
 
 
-def _near(p: FloatArray, items: list[Landmark], boxes: FloatArray, radius: float) -> list[Landmark]:
+def _in_room(items: list[Landmark], room: npt.ArrayLike) -> npt.NDArray[np.bool_]:
+    """Whether each landmark (K) stands in `room` (scene room ids: a scalar, or (M, 1) for M
+    points), so that no wall hides it; a point in no room (-1: on the stairs, in a doorway
+    gap) takes every landmark."""
+    own = np.array([-2 if lm.room_id is None else lm.room_id for lm in items], dtype=np.int64)
+    room = np.asarray(room, dtype=np.int64)
+    return np.asarray((own == room) | (room < 0))
+
+
+def _near(p: FloatArray, room: int, items: list[Landmark], boxes: FloatArray, radius: float) -> list[Landmark]:
+    """Up to four landmarks within `radius` of `p` (nearest first), in its room (`room`)."""
     if not items:
         return []
     d = box_distance_xy(p[None], boxes)[0]
-    ok = same_level(p[None], boxes)[0] & (d < radius)
+    ok = same_level(p[None], boxes)[0] & (d < radius) & _in_room(items, room)
     return [items[k] for k in np.argsort(d) if ok[k]][:4]
 
 
-def _goal_landmark(goal: FloatArray, items: list[Landmark], boxes: FloatArray, cfg: RouteConfig) -> Landmark | None:
-    near = _near(goal, items, boxes, cfg.goal_landmark_m)
+def _goal_landmark(
+    goal: FloatArray, room: int, items: list[Landmark], boxes: FloatArray, cfg: RouteConfig
+) -> Landmark | None:
+    near = _near(goal, room, items, boxes, cfg.goal_landmark_m)
     return near[0] if near else None
 
 
 def _passed(
     pts: FloatArray,
     s: FloatArray,
+    ids: npt.NDArray[np.int64],
     items: list[Landmark],
     boxes: FloatArray,
     goal_lm: Landmark | None,
     cfg: RouteConfig,
 ) -> list[RouteEvent]:
-    """Landmarks the path passes, with the side they are on, at most one per 1.5 m."""
+    """Landmarks the path passes in their room (`ids`: the room of each point), with the side
+    they are on, at most one per 1.5 m."""
     if not items or len(pts) < 2:
         return []
-    level = same_level(pts, boxes)
+    level = same_level(pts, boxes) & _in_room(items, ids[:, None])
     d = np.where(level, box_distance_xy(pts, boxes), np.inf)
     centres = boxes.mean(axis=1)[None, :, :2]
     to_centre = np.where(level, np.linalg.norm(pts[:, None, :2] - centres, axis=2), np.inf)

@@ -26,7 +26,7 @@ from hsgm.errors import DatasetError
 from hsgm.paths import data_dir
 from hsgm.scenes.model import Scene
 
-GENERATOR_VERSION = "4"  # bump when generation changes: cached splits are then rebuilt
+GENERATOR_VERSION = "5"  # bump when generation changes: cached splits are then rebuilt
 
 
 def _version() -> str:
