@@ -68,8 +68,8 @@ def test_oscillating_near_the_goal_settles_with_a_stop() -> None:
     assert actions[:4] == [WP(1)] * 4 and actions[4] == STOP  # 1 m from the goal, inside half the 3 m radius
     short = make_context("go to the goal", pose=(2.8, 0.0, 0.0), points=[(3.4, 0.0)], reference_path=path,
                          episode_id="short")
-    actions = [planner.decide(short).action for _ in range(5)]
-    assert actions[:4] == [WP(1)] * 4 and actions[4] == STOP  # 2.2 m: stalled inside the 3 m radius
+    actions = [planner.decide(short).action for _ in range(13)]
+    assert actions[:12] == [WP(1)] * 12 and actions[12] == STOP  # 2.2 m: stalled long inside the 3 m radius
     far = make_context("go to the goal", pose=(0.5, 0.0, 0.0), points=[(1.1, 0.0)], reference_path=path,
                        episode_id="far")
     assert all(planner.decide(far).action == WP(1) for _ in range(6))  # 4.5 m away: never settles there

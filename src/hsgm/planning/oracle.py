@@ -32,8 +32,9 @@ class OracleConfig:
     lateral_weight: float = 1.5  # metres of progress one metre off the path costs
     z_weight: float = 2.0  # height differences count this much more (other floor = far)
     min_progress_m: float = 0.2  # a waypoint must advance this much to be worth taking
-    patience: int = 4  # decisions without beating the best distance left before settling
-    settle_fraction: float = 0.8  # ...which it does (STOP) within this fraction of the success radius
+    patience: int = 4  # decisions without beating the best distance left before settling (STOP when close)
+    settle_patience: int = 12  # ...and this many before settling anywhere within `settle_fraction`
+    settle_fraction: float = 0.8  # of the success radius (it turns between two waypoints short of the goal)
     near_goal_m: float = 1.5  # this close (straight line) to the goal, the walk to it decides
 
 
@@ -117,8 +118,10 @@ class OraclePlanner:
             walk = self._walk_to_goal(ctx, goal, np.vstack([ctx.pose.position, pos]), scale)
             to_goal = float(walk[0]) if np.isfinite(walk[0]) else to_goal  # the walk, where the map knows it
         close = to_goal <= ctx.goal_radius * 0.5
-        if self._watch.update(ctx.episode_id, here) and to_goal <= ctx.goal_radius * cfg.settle_fraction:
+        if self._watch.update(ctx.episode_id, here) and close:
             return STOP, f"no progress for {cfg.patience} decisions; goal {to_goal:.2f} m away"
+        if self._watch.count >= cfg.settle_patience and to_goal <= ctx.goal_radius * cfg.settle_fraction:
+            return STOP, f"no progress for {cfg.settle_patience} decisions; goal {to_goal:.2f} m away"
         if len(pos) == 0:
             return self._turn_toward(ctx, path, arc0[0]) or LEFT, "no waypoints: turning"
         if geodesic is not None:  # the simulator's shortest path to the goal: walls and floors included
