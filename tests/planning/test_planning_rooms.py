@@ -124,9 +124,6 @@ def test_a_room_is_left_through_its_doorway_and_the_next_one_entered() -> None:
     left = make_context(text, pose=(0.8, 1.7, 0.0), points=[(2.0, 1.0)], geometric=two_rooms(),
                         trajectory=walked, subtask_start=walked[0])
     assert planner.decide(left).action == STOP  # both directives done: "into the corridor" as it left
-    typed = make_context(text.replace("corridor", "bathroom"), pose=(0.8, 1.7, 0.0), points=[(2.0, 1.0)],
-                         geometric=two_rooms(), trajectory=walked, subtask_start=walked[0])
-    assert HeuristicPlanner().decide(typed).action == WP(1)  # a bathroom is known by its objects: look for them
 
 
 def test_leaving_a_room_prefers_the_waypoints_beyond_its_doorway() -> None:

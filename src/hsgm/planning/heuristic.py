@@ -429,8 +429,8 @@ class HeuristicPlanner:
 
     def _note_left_room(self, ctx: DecisionContext, p: _Progress, d: Directive) -> None:
         """Remember whether the room directive `d`, done, was an exit through a doorway: then a
-        next "enter the corridor" (a room known by no objects) is done as it begins; any other
-        done directive but a turn forgets it."""
+        next "enter the corridor" is done as it begins; any other done directive but a turn
+        forgets it."""
         if d.kind is K.EXIT_ROOM:
             self._just_left = self._crossed(ctx, p)
         elif d.kind not in TURN_KINDS:
@@ -521,8 +521,7 @@ class HeuristicPlanner:
             if d.kind not in STOP_KINDS and self._upcoming_in_sight(ctx, p):
                 return True
             gave_up = p.directive_decisions >= cfg.max_ungrounded_decisions and not self._is_last_leg(ctx)
-            untyped = d.kind is K.ENTER_ROOM and d.landmark is None and not ROOM_OBJECTS.get(d.room or "")
-            if untyped and (self._just_left or self._crossed(ctx, p)):
+            if d.kind is K.ENTER_ROOM and d.landmark is None and (self._just_left or self._crossed(ctx, p)):
                 return True  # "exit the office into the corridor": through the doorway, it is in
             if d.kind is K.EXIT_ROOM and self._crossed(ctx, p):
                 return True
