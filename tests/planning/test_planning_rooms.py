@@ -12,7 +12,6 @@ from hsgm.planning.frontier import frontier_map
 from hsgm.planning.goal import final_goal
 from hsgm.planning.heuristic import HeuristicConfig
 from hsgm.planning.rooms import instance_room_types, room_map
-from hsgm.planning.scoring import ScoreWeights
 
 WP = PlannerAction.to_waypoint
 
@@ -107,29 +106,3 @@ def test_at_the_edge_of_reach_the_agent_stops_rather_than_walk_round_to_the_far_
                        geometric=two_rooms(), trajectory=np.array([[-2.9, 0.5, 0.0]]))
     decision = HeuristicPlanner().decide(ctx)
     assert decision.action == STOP and "no walk gets nearer" in decision.thought
-
-
-def test_a_room_is_left_through_its_doorway_and_the_next_one_entered() -> None:
-    walked = np.array([[-1.0, 1.7, 0.0], [0.0, 1.75, 0.0], [0.8, 1.7, 0.0]])  # through the door, 1.8 m
-    ctx = make_context("Exit the living room.", pose=(0.8, 1.7, 0.0), points=[(2.0, 1.0)],
-                       geometric=two_rooms(), trajectory=walked, subtask_start=walked[0])
-    assert HeuristicPlanner().decide(ctx).action == STOP  # out, though short of the 3 m walk
-    inside = make_context("Exit the living room.", pose=(-2.5, 1.7, 0.0), points=[(-2.0, 0.5)],
-                          geometric=two_rooms(), trajectory=np.array([[-1.0, 1.7, 0.0], [-2.5, 1.7, 0.0]]),
-                          subtask_start=np.array([-1.0, 1.7, 0.0]))
-    assert HeuristicPlanner().decide(inside).action == WP(1)  # still in it: on the way out
-
-    planner = HeuristicPlanner()
-    text = "Exit the living room into the corridor. Pass the sofa and stop near the plant."
-    left = make_context(text, pose=(0.8, 1.7, 0.0), points=[(2.0, 1.0)], geometric=two_rooms(),
-                        trajectory=walked, subtask_start=walked[0])
-    assert planner.decide(left).action == STOP  # both directives done: "into the corridor" as it left
-
-
-def test_leaving_a_room_prefers_the_waypoints_beyond_its_doorway() -> None:
-    points = [(-3.0, 1.0), (0.8, 1.7)]  # the longer step stays in the room; the door leads out
-    ctx = make_context("Walk into the corridor.", pose=(-0.5, 1.0, 0.0), points=points,
-                       geometric=two_rooms(), trajectory=np.array([[-0.5, 1.0, 0.0]]))
-    assert HeuristicPlanner().decide(ctx).action == WP(2)
-    no_bonus = HeuristicConfig(weights=ScoreWeights(other_room=0.0))
-    assert HeuristicPlanner(no_bonus).decide(ctx).action == WP(1)

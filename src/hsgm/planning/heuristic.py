@@ -41,7 +41,7 @@ from hsgm.planning.goal import FinalGoal, final_goal
 from hsgm.planning.grounding import box_distance, box_distances, ground
 from hsgm.planning.lexicon import ROOM_OBJECTS
 from hsgm.planning.parse import ground_word, looks_english
-from hsgm.planning.rooms import RoomMap, instance_room_types, room_map
+from hsgm.planning.rooms import instance_room_types, room_map
 from hsgm.planning.scoring import ScoreWeights, bearings, explore_scores, novelty, waypoint_scores
 from hsgm.planning.stall import FailedChoices, StallWatch
 from hsgm.planning.subtasks import STOP_KINDS, TURN_KINDS, Directive, DirectiveKind, Subtask
@@ -67,7 +67,6 @@ class HeuristicConfig:
     stair_foot_m: float = 0.7  # the first treads of a flight (this far from the floor) are walked to
     back_down_m: float = 0.3  # once up (down) a storey, waypoints this far below (above) lead back
     stairs_end_m: float = 3.0  # a room entered this close to where the stairs were left is the one there
-    cross_min_m: float = 1.0  # a room left / entered: in another room (`rooms.py`) after this walk at least
     side_min_deg: float = 30.0  # a waypoint is on the left / right between these bearings
     side_max_deg: float = 150.0
     improve_m: float = 0.25  # a waypoint must bring the target this much closer to be worth it
@@ -127,9 +126,6 @@ class HeuristicPlanner:
         self._feet: dict[tuple[int, float], FloatArray] = {}  # (floor, sign): the flight's first treads
         self._failed = FailedChoices()
         self._arrival: FloatArray | None = None  # where the agent first stood off the start floor (VLN)
-        self._rooms: RoomMap | None = None  # the rooms of the mapped floor, once read in this decision
-        self._rooms_read = False
-        self._just_left = False  # the last room directive done was an exit that crossed a doorway
 
     def decompose(self, instruction: str) -> list[Subtask]:
         self._progress = None
@@ -144,7 +140,6 @@ class HeuristicPlanner:
             )
         fm = frontier_map(ctx.geometric) if ctx.geometric is not None else None
         self._frontier_map = None if fm is None else without_visited(fm, ctx.trajectory)
-        self._rooms, self._rooms_read = None, False
         subtasks = ctx.subtasks or (ctx.subtask,)
         self._goal = final_goal(subtasks) if ctx.task == "vln" else None
         self._stairs_at = first_stairs(subtasks) if ctx.task == "vln" else None
@@ -205,7 +200,6 @@ class HeuristicPlanner:
             self._start_floor = ctx.floor_index
             self._feet = {}
             self._arrival = None
-            self._just_left = False
 
     def _final_instance(self, ctx: DecisionContext) -> tuple[FinalGoal, SemanticInstance] | None:
         """The instruction's final landmark, once the chain of its landmarks is grounded (`chain.py`).
@@ -258,7 +252,7 @@ class HeuristicPlanner:
         room, d = goal.room, goal.directive
         if room is None or not ROOM_OBJECTS.get(room) or fm is None:
             return {}
-        rooms = self._room_map()
+        rooms = room_map(fm)
         if rooms is None:
             return {}
         here = [i for i in ctx.semantic.instances if i.floor_index == ctx.floor_index]
@@ -355,7 +349,6 @@ class HeuristicPlanner:
             return STOP, f"subtask {ctx.subtask_index + 1} took too long: closing it"
         for _ in range(len(directives) + 1):
             while p.directive < len(directives) and self._done(ctx, p, directives[p.directive]):
-                self._note_left_room(ctx, p, directives[p.directive])
                 self._advance(ctx, p)
             if p.directive >= len(directives):
                 break
@@ -406,35 +399,6 @@ class HeuristicPlanner:
         if self._arrival is None or not self._left_start_floor(ctx):
             return False
         return float(np.linalg.norm((ctx.pose.position - self._arrival)[:2])) <= self.config.stairs_end_m
-
-    def _room_map(self) -> RoomMap | None:
-        """The rooms of the mapped floor (`rooms.py`), computed once per decision; None unmapped."""
-        if not self._rooms_read and self._frontier_map is not None:
-            self._rooms = room_map(self._frontier_map)
-        self._rooms_read = True
-        return self._rooms
-
-    def _crossed(self, ctx: DecisionContext, p: _Progress) -> bool:
-        """Since the directive began, the agent walked `cross_min_m` and now stands in another
-        room (`rooms.py`, cut at the doorways) on the same floor."""
-        if ctx.floor_index != p.start_floor:
-            return False
-        if float(np.linalg.norm((ctx.pose.position - p.start)[:2])) < self.config.cross_min_m:
-            return False
-        rooms = self._room_map()
-        if rooms is None:
-            return False
-        then, now = rooms.rooms_at(np.array([p.start[:2], ctx.pose.position[:2]])).tolist()
-        return bool(then > 0 and now > 0 and then != now)
-
-    def _note_left_room(self, ctx: DecisionContext, p: _Progress, d: Directive) -> None:
-        """Remember whether the room directive `d`, done, was an exit through a doorway: then a
-        next "enter the corridor" is done as it begins; any other done directive but a turn
-        forgets it."""
-        if d.kind is K.EXIT_ROOM:
-            self._just_left = self._crossed(ctx, p)
-        elif d.kind not in TURN_KINDS:
-            self._just_left = False
 
     def _left_start_floor(self, ctx: DecisionContext) -> bool:
         """The agent is on another floor (or a storey's height away) than where the episode began."""
@@ -521,16 +485,12 @@ class HeuristicPlanner:
             if d.kind not in STOP_KINDS and self._upcoming_in_sight(ctx, p):
                 return True
             gave_up = p.directive_decisions >= cfg.max_ungrounded_decisions and not self._is_last_leg(ctx)
-            if d.kind is K.ENTER_ROOM and d.landmark is None and (self._just_left or self._crossed(ctx, p)):
-                return True  # "exit the office into the corridor": through the doorway, it is in
-            if d.kind is K.EXIT_ROOM and self._crossed(ctx, p):
-                return True
             if d.kind in (K.EXIT_ROOM, K.GO_STRAIGHT) or (d.kind is K.ENTER_ROOM and d.landmark is None):
                 return moved >= cfg.straight_distance_m or gave_up
             return gave_up or (not self._is_last_leg(ctx) and moved >= cfg.give_up_distance_m)
         dist = box_distance(ctx.pose.position, inst)
         if d.kind is K.EXIT_ROOM:
-            out = (moved >= cfg.straight_distance_m or self._crossed(ctx, p)) and dist > cfg.room_distance_m
+            out = moved >= cfg.straight_distance_m and dist > cfg.room_distance_m
             return out or (p.directive_decisions >= cfg.max_ungrounded_decisions and not self._is_last_leg(ctx))
         if d.kind in STOP_KINDS and d.landmark is None:
             return dist <= cfg.room_distance_m or p.reached
@@ -566,8 +526,7 @@ class HeuristicPlanner:
         inst = self._target(ctx, d)
         if d.kind is K.EXIT_ROOM or inst is None:
             bearing = 0.0 if d.kind in (K.GO_STRAIGHT, K.GO_THROUGH) else None
-            leave = d.kind is K.EXIT_ROOM or (d.kind is K.ENTER_ROOM and d.landmark is None)
-            return self._explore(ctx, bearing, away_from=inst, leave_room=leave)
+            return self._explore(ctx, bearing, away_from=inst)
         return self._approach(ctx, p, d, inst)
 
     def _turn(self, ctx: DecisionContext, p: _Progress, d: Directive) -> tuple[PlannerAction, str]:
@@ -696,23 +655,13 @@ class HeuristicPlanner:
         return explore_scores(ctx, self.config.weights, self._frontier_map, bearing)
 
     def _explore(
-        self,
-        ctx: DecisionContext,
-        bearing: float | None,
-        away_from: SemanticInstance | None = None,
-        leave_room: bool = False,
+        self, ctx: DecisionContext, bearing: float | None, away_from: SemanticInstance | None = None
     ) -> tuple[PlannerAction, str]:
-        """The best-scored waypoint (`_explore_scores`), the farther from `away_from` the better
-        and, with `leave_room`, preferably in another room than the agent's (`rooms.py`)."""
         if not ctx.waypoints:
             turned = sum(1 for h in ctx.history[-4:] if h.action.kind is not STOP.kind and h.action.waypoint is None)
             return (AROUND if turned >= 3 else LEFT), "no waypoints: turning to look around"
         score = self._explore_scores(ctx, bearing)
         if away_from is not None:
             score += 0.5 * np.minimum(box_distances(ctx.waypoint_positions(), away_from), 4.0)
-        rooms = self._room_map() if leave_room else None
-        if rooms is not None:
-            here, *there = rooms.rooms_at(np.vstack([ctx.pose.position, ctx.waypoint_positions()])).tolist()
-            score += self.config.weights.other_room * np.array([here > 0 and r > 0 and r != here for r in there])
         k = ctx.waypoints[int(np.argmax(score))].id
         return PlannerAction.to_waypoint(k), f"exploring: waypoint {k}"

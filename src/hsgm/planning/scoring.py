@@ -27,7 +27,6 @@ class ScoreWeights:
     distance: float = 0.3  # step length (capped at 3 m)
     frontier: float = 1.0  # frontier cells (unexplored space) near a waypoint
     frontier_path: float = 0.5  # exploring: penalty per metre of walk from a waypoint to the nearest frontier
-    other_room: float = 1.5  # leaving a room: bonus of a waypoint in another room than the agent's
 
 
 def bearings(ctx: DecisionContext) -> FloatArray:
