@@ -329,17 +329,17 @@ def _goal_landmark(
 def _passed(
     pts: FloatArray,
     s: FloatArray,
-    ids: npt.NDArray[np.int64],
+    rooms: npt.NDArray[np.int64],
     items: list[Landmark],
     boxes: FloatArray,
     goal_lm: Landmark | None,
     cfg: RouteConfig,
 ) -> list[RouteEvent]:
-    """Landmarks the path passes in their room (`ids`: the room of each point), with the side
+    """Landmarks the path passes in their room (`rooms`: the room of each point), with the side
     they are on, at most one per 1.5 m."""
     if not items or len(pts) < 2:
         return []
-    level = same_level(pts, boxes) & _in_room(items, ids[:, None])
+    level = same_level(pts, boxes) & _in_room(items, rooms[:, None])
     d = np.where(level, box_distance_xy(pts, boxes), np.inf)
     centres = boxes.mean(axis=1)[None, :, :2]
     to_centre = np.where(level, np.linalg.norm(pts[:, None, :2] - centres, axis=2), np.inf)
