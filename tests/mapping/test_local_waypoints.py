@@ -164,3 +164,20 @@ def test_a_narrow_stairwell_still_offers_waypoints_up_its_flight() -> None:
     assert up, "no waypoint on the flight"
     assert all(obstacle_distance(w.position, walls) >= 0.2 for w in up)  # the agent radius clear of both walls
     assert not [w for w in wps if w.position[0] < -0.3]  # in the hall (every point nearer a wall) the band holds
+
+
+def test_a_passage_narrower_than_the_obstacle_band_still_offers_waypoints_along_it() -> None:
+    """A 0.56 m wide passage between a bed-like block and a wall, 4 m long: no point lies 0.3 m
+    from both sides, so the band alone would leave the agent no waypoint at all (it turned in
+    place until the step cap); the cylinder check still keeps every waypoint clear of both."""
+    walls = np.concatenate([wall((0.0, 4.0), (0.0, 0.1)), wall((0.0, 4.0), (0.66, 0.76))])
+    layer = GeometricLayer(V, 0, 0.0, nav_points=floor_patch((0.0, 4.0), (0.1, 0.66)), obstacle_points=walls)
+    g = WaypointGraph()
+    g.update(layer)
+    agent = Pose(np.array([0.5, 0.38, 0.0]), 0.0)  # facing along the passage
+    wps = local_waypoints(layer.nav_points, layer, agent, g)
+    assert wps, "no waypoint in the passage"
+    assert max(w.position[0] for w in wps) > 2.0  # they lead along it
+    assert all(obstacle_distance(w.position, walls) >= g.config.agent_radius_m for w in wps)
+    strict = local_waypoints(layer.nav_points, layer, agent, g, config=LocalWaypointConfig(min_obstacle_m=0.2))
+    assert all(obstacle_distance(w.position, walls) >= 0.2 for w in strict)  # where the band can hold, it holds

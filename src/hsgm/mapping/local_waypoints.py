@@ -10,7 +10,9 @@ near, its walls stand a stairwell's width apart, its own steps sit in the band, 
 its treads are the only way up; the cylinder check keeps them clear of its walls --
 and the "at most" band is dropped when no point off the stairs passes it: open space
 far from any wall), an optional bearing filter, the reachability filter (the point's
-nearest graph node is in the agent's connected component), and the semantic filter
+nearest graph node is in the agent's connected component; when no point passes both it
+and the "at least" band -- a passage narrower than twice the band, beside a bed -- the
+band is dropped and the cylinder check alone keeps them clear), and the semantic filter
 (objects whose box comes within `object_radius_m`: "prefer" keeps those first when
 capping to `max_waypoints`, "require" drops the others). Each `voxel_m` cell then
 keeps its survivor nearest the survivors' centroid: the paper's 1 m spacing, but a
@@ -20,6 +22,8 @@ bearing relative to its heading).
 """
 
 from __future__ import annotations
+
+from dataclasses import replace
 
 import numpy as np
 
@@ -56,10 +60,10 @@ def local_waypoints(
         return ()
     index = _local_index(layer, agent, cfg, graph)
     cand = cand[_cylinder_ok(cand, index, graph)]
-    cand = cand[_obstacle_distance_ok(cand, index, cfg, graph)]
-    nodes = graph.nearest_nodes(cand, cfg.node_snap_m)
-    keep = _reachable(nodes, agent, graph) if cfg.require_reachable else nodes >= 0
-    cand = _one_per_cell(cand[keep], cfg.voxel_m, layer.floor_index)
+    kept = _clear_and_reachable(cand, index, agent, graph, cfg)
+    if len(kept) == 0 and cfg.min_obstacle_m is not None:  # a passage narrower than the band: the cylinders decide
+        kept = _clear_and_reachable(cand, index, agent, graph, replace(cfg, min_obstacle_m=None))
+    cand = _one_per_cell(kept, cfg.voxel_m, layer.floor_index)
     nodes = graph.nearest_nodes(cand, cfg.node_snap_m)
     near = _near_objects(cand, semantic, layer.floor_index, cfg)
     order = _select(cand, near, agent, cfg)
@@ -67,6 +71,16 @@ def local_waypoints(
         Waypoint(id=k + 1, position=cand[i].copy(), node=int(nodes[i]), near_objects=near[i])
         for k, i in enumerate(order)
     )
+
+
+def _clear_and_reachable(
+    cand: FloatArray, index: FloorIndex, agent: Pose, graph: WaypointGraph, cfg: LocalWaypointConfig
+) -> FloatArray:
+    """The candidates passing the obstacle-distance and reachability filters."""
+    cand = cand[_obstacle_distance_ok(cand, index, cfg, graph)]
+    nodes = graph.nearest_nodes(cand, cfg.node_snap_m)
+    keep = _reachable(nodes, agent, graph) if cfg.require_reachable else nodes >= 0
+    return cand[keep]
 
 
 def _downsample(pts: FloatArray, layer: GeometricLayer, cell_m: float, cfg: LocalWaypointConfig) -> FloatArray:
