@@ -103,6 +103,39 @@ class FrontierMap:
         clear = np.all(nav | (gap <= 0.5 * self.cell_m) | feet, axis=2)
         return np.asarray(clear.any(axis=1))
 
+    def stand_point(
+        self, center: FloatArray, extent: FloatArray, ring_m: float, cover_m: float, near_m: float
+    ) -> FloatArray | None:
+        """(2,) xy (m) of the cell to stop at beside a box (xy of `center`, `extent`) when the goal
+        lies anywhere in its ring: the known navigable cells within `ring_m` of it that see it.
+
+        Among the ring's cells within `near_m` of the box, the one from which the most ring
+        cells lie within `cover_m` of walking (8-connected, over the known floor): the foot of a
+        bed against a wall, not one of its sides, whose far side is a long walk round. Ties go
+        to the cell nearest the box. None when the ring has no cell.
+        """
+        c, half = np.asarray(center, dtype=np.float64)[:2], 0.5 * np.asarray(extent, dtype=np.float64)[:2]
+        reach = ring_m + cover_m
+        lo = np.floor((c - half - reach) / self.cell_m).astype(np.int64) - self.origin
+        hi = np.floor((c + half + reach) / self.cell_m).astype(np.int64) - self.origin + 1
+        lo, hi = np.maximum(lo, 0), np.minimum(hi, np.array(self.navigable.shape))
+        if np.any(hi <= lo):
+            return None
+        nav = self.navigable[lo[0] : hi[0], lo[1] : hi[1]]
+        ij = np.argwhere(nav)
+        xy = (ij + lo + self.origin + 0.5) * self.cell_m
+        gap = np.linalg.norm(np.maximum(np.abs(xy - c) - half, 0.0), axis=1)
+        ring = gap <= ring_m
+        ring[ring] = self.sees_box(xy[ring], center, extent)
+        cand = np.flatnonzero(ring & (gap <= near_m))
+        if len(cand) == 0:
+            return None
+        graph, index = walking_graph(nav, self.cell_m, diagonal=True)
+        walk = dijkstra(graph, directed=False, indices=index[ij[cand, 0], ij[cand, 1]], limit=cover_m)
+        covered = (walk[:, index[ij[ring, 0], ij[ring, 1]]] <= cover_m).sum(axis=1)
+        best = cand[np.lexsort((gap[cand], -covered))[0]]
+        return np.asarray(xy[best], dtype=np.float64)
+
     def walk_to_points(self, points: FloatArray) -> FloatArray | None:
         """(W, H) walking distance (m) to the navigable cells holding any of (N, 3) points (their
         xy); None when none of them lies on a known navigable cell."""
@@ -146,19 +179,32 @@ def frontier_map(layer: GeometricLayer, cell_m: float = 0.25) -> FrontierMap | N
     return FrontierMap(lo, cell_m, nav_g, front)
 
 
-def walking_graph(nav: npt.NDArray[np.bool_], cell_m: float) -> tuple[csr_matrix, npt.NDArray[np.int64]]:
-    """The 4-connected graph of the `nav` cells (edges `cell_m` long) and each cell's node index
-    (W, H; -1 where not navigable)."""
+def walking_graph(
+    nav: npt.NDArray[np.bool_], cell_m: float, diagonal: bool = False
+) -> tuple[csr_matrix, npt.NDArray[np.int64]]:
+    """The 4-connected graph of the `nav` cells (edges `cell_m` long; with `diagonal`, also the
+    diagonals, `cell_m` * sqrt 2, between cells whose two shared neighbours are navigable too)
+    and each cell's node index (W, H; -1 where not navigable)."""
     index = np.full(nav.shape, -1, dtype=np.int64)
     n = int(nav.sum())
     index[nav] = np.arange(n)
-    rows, cols = [], []
-    for a, b in ((index[:-1, :], index[1:, :]), (index[:, :-1], index[:, 1:])):
+    rows, cols, lengths = [], [], []
+    pairs: list[tuple[npt.NDArray[np.int64], npt.NDArray[np.int64], npt.NDArray[np.bool_] | None]] = [
+        (index[:-1, :], index[1:, :], None),
+        (index[:, :-1], index[:, 1:], None),
+    ]
+    if diagonal:
+        corners = nav[:-1, 1:] & nav[1:, :-1]
+        pairs += [(index[:-1, :-1], index[1:, 1:], corners), (index[:-1, 1:], index[1:, :-1], nav[:-1, :-1] & nav[1:, 1:])]
+    for a, b, open_corner in pairs:
         both = (a >= 0) & (b >= 0)
+        if open_corner is not None:
+            both &= open_corner
         rows.append(a[both])
         cols.append(b[both])
+        lengths.append(np.full(int(both.sum()), cell_m * (1.0 if open_corner is None else np.sqrt(2.0))))
     r, c = np.concatenate(rows), np.concatenate(cols)
-    return csr_matrix((np.full(len(r), cell_m), (r, c)), shape=(n, n)), index
+    return csr_matrix((np.concatenate(lengths), (r, c)), shape=(n, n)), index
 
 
 def _walking_distance(nav: npt.NDArray[np.bool_], sources: npt.NDArray[np.bool_], cell_m: float) -> FloatArray:

@@ -81,6 +81,10 @@ class HeuristicConfig:
     final_stop_m: float = 1.0  # STOP this close to the box of the instruction's final landmark
     final_settle_m: float = 2.0  # ...or this close when no waypoint gets closer (success radius: 3 m)
     final_give_up_m: float = 2.0  # ...or this close after `goal_patience` decisions without progress
+    stand_consider_m: float = 3.0  # this close to the final landmark, head for its stand point (`_to_stand_point`)
+    goal_ring_m: float = 1.6  # the goal may lie this far round the final landmark's box
+    stand_cover_m: float = 2.5  # the stand point covers the ring's cells within this walk (success radius: 3 m)
+    stand_tolerance_m: float = 0.5  # STOP this close to the stand point
     skip_cost_m: float = 6.0  # the chain's cost (m) of leaving one landmark unassigned
     room_penalty_m: float = 6.0  # the chain's cost (m) of a final landmark outside the room the instruction names
     start_exclude_m: float = 2.5  # an instance this close to the episode start is not the goal (goals lie >= 5 m away)
@@ -268,14 +272,18 @@ class HeuristicPlanner:
         where = f"final landmark {inst.label} #{inst.id} at {here:.1f} m"
         fm = self._frontier_map
         seen = fm is None or bool(fm.sees_box(ctx.pose.position, inst.center, inst.extent, FEET_M)[0])
-        if here <= cfg.final_stop_m and seen:
-            return STOP, f"{where}: stopping"
         if not seen:
             where += " behind a wall"
         if self._goal_watch.update(inst.id, here) and here <= cfg.final_give_up_m:
             return STOP, f"{where}: no closer for {cfg.goal_patience} decisions, stopping"
         if ctx.max_steps is not None and ctx.step >= ctx.max_steps - cfg.stop_margin_steps:
             return STOP, f"{where}: the episode's steps run out, stopping here"
+        if seen and here <= cfg.stand_consider_m:
+            stand = self._to_stand_point(ctx, inst)
+            if stand is not None:
+                return stand[0], f"{where}; {stand[1]}"
+        if here <= cfg.final_stop_m and seen:
+            return STOP, f"{where}: stopping"
         pos = ctx.waypoint_positions()
         if len(pos) == 0:
             return (STOP if here <= cfg.final_settle_m else LEFT), f"{where}, no waypoints"
@@ -297,6 +305,32 @@ class HeuristicPlanner:
             i = int(np.argmax(score))
         k = ctx.waypoints[i].id
         return PlannerAction.to_waypoint(k), f"{where}; waypoint {k} is {dist[i]:.1f} m from it"
+
+    def _to_stand_point(self, ctx: DecisionContext, inst: SemanticInstance) -> tuple[PlannerAction, str] | None:
+        """STOP at, or walk to, the point beside the final landmark that best covers where the goal
+        may lie round it (`FrontierMap.stand_point`); None when that is unknown, or when no
+        waypoint's walk to it is shorter than the agent's own (the caller's rules decide)."""
+        cfg, fm = self.config, self._frontier_map
+        if fm is None:
+            return None
+        xy = fm.stand_point(inst.center, inst.extent, cfg.goal_ring_m, cfg.stand_cover_m, cfg.final_stop_m)
+        if xy is None:
+            return None
+        off = float(np.linalg.norm(xy - ctx.pose.position[:2]))
+        if off <= cfg.stand_tolerance_m:
+            return STOP, f"at its stand point ({off:.1f} m off): stopping"
+        walk_to = fm.walk_to_points(np.array([[xy[0], xy[1], ctx.pose.position[2]]]))
+        if walk_to is None or not ctx.waypoints:
+            return None
+        here = float(fm.lookup(walk_to, ctx.pose.position)[0])
+        if not np.isfinite(here):  # the floor under the agent is unmapped
+            here = off
+        walk = fm.lookup(walk_to, ctx.waypoint_positions())
+        i = int(np.argmin(walk))
+        if not np.isfinite(walk[i]) or walk[i] >= here - cfg.improve_m:
+            return None
+        k = ctx.waypoints[i].id
+        return PlannerAction.to_waypoint(k), f"waypoint {k} is {walk[i]:.1f} m walk from its stand point"
 
     def _face_once(self, ctx: DecisionContext, inst: SemanticInstance) -> PlannerAction | None:
         """LEFT / RIGHT / AROUND toward `inst` when it lies off the front view (the local waypoints
