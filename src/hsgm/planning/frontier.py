@@ -115,7 +115,9 @@ class FrontierMap:
         to the cell nearest the box. None when the ring has no cell.
         """
         c, half = np.asarray(center, dtype=np.float64)[:2], 0.5 * np.asarray(extent, dtype=np.float64)[:2]
-        reach = ring_m + cover_m
+        # a walk of at most cover_m from a cell within near_m of the box to one within ring_m of
+        # it never strays farther than half their sum from the box: the crop holds every such walk
+        reach = 0.5 * (near_m + ring_m + cover_m) + self.cell_m
         lo = np.floor((c - half - reach) / self.cell_m).astype(np.int64) - self.origin
         hi = np.floor((c + half + reach) / self.cell_m).astype(np.int64) - self.origin + 1
         lo, hi = np.maximum(lo, 0), np.minimum(hi, np.array(self.navigable.shape))

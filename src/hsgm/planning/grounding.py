@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 import numpy as np
 
 from hsgm.mapping.layers import SemanticInstance, SemanticLayer
@@ -45,6 +47,16 @@ def box_distances(points: FloatArray, inst: SemanticInstance) -> FloatArray:
     pts = np.asarray(points, dtype=np.float64).reshape(-1, 3)
     d = np.abs(pts[:, :2] - inst.center[:2]) - 0.5 * inst.extent[:2]
     return np.asarray(np.linalg.norm(np.maximum(d, 0.0), axis=1))
+
+
+def distances_to_boxes(point: FloatArray, instances: Sequence[SemanticInstance]) -> FloatArray:
+    """(N,) horizontal distances (m) from one point to each instance's box (0 inside)."""
+    if not instances:
+        return np.zeros(0)
+    centre = np.array([i.center[:2] for i in instances], dtype=np.float64)
+    half = 0.5 * np.array([i.extent[:2] for i in instances], dtype=np.float64)
+    gap = np.maximum(np.abs(np.asarray(point, dtype=np.float64)[:2] - centre) - half, 0.0)
+    return np.asarray(np.linalg.norm(gap, axis=1))
 
 
 def ground(

@@ -38,7 +38,7 @@ from hsgm.planning.decompose import decompose
 from hsgm.planning.floors import MIN_RISE_M, first_stairs, stair_points_toward, stairs_direction
 from hsgm.planning.frontier import FEET_M, FrontierMap, frontier_map, without_visited
 from hsgm.planning.goal import FinalGoal, final_goal
-from hsgm.planning.grounding import box_distance, box_distances, ground
+from hsgm.planning.grounding import box_distance, box_distances, distances_to_boxes, ground
 from hsgm.planning.lexicon import ROOM_OBJECTS
 from hsgm.planning.parse import ground_word, looks_english
 from hsgm.planning.rooms import instance_room_types, room_map
@@ -221,10 +221,9 @@ class HeuristicPlanner:
             return None  # the instruction takes the stairs: the goal is not on the start floor
         links = chain_links(ctx.subtasks or (ctx.subtask,), goal.directive)
         instances = ctx.semantic.instances
+        near_start = distances_to_boxes(self._start, instances) < self.config.start_exclude_m
         not_goal = frozenset(
-            i.id
-            for i in instances
-            if box_distance(self._start, i) < self.config.start_exclude_m or not self._on_this_floor(ctx, i)
+            i.id for i, near in zip(instances, near_start, strict=True) if near or not self._on_this_floor(ctx, i)
         )
         elsewhere = self._outside_goal_room(ctx, goal)
         match = match_chain(
@@ -254,12 +253,12 @@ class HeuristicPlanner:
         (a hallway)."""
         fm = self._frontier_map
         room, d = goal.room, goal.directive
-        if room is None or not ROOM_OBJECTS.get(room) or fm is None:
+        here = [i for i in ctx.semantic.instances if i.floor_index == ctx.floor_index]
+        if room is None or not ROOM_OBJECTS.get(room) or fm is None or all(i.label != d.landmark for i in here):
             return {}
         rooms = room_map(fm)
         if rooms is None:
             return {}
-        here = [i for i in ctx.semantic.instances if i.floor_index == ctx.floor_index]
         types = instance_room_types(rooms, here)
         cfg = self.config
         return {i.id: cfg.room_penalty_m for i in here if i.label == d.landmark and room not in types[i.id]}
