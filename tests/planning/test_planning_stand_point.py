@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 from planning_builders import make_context, waypoints
+from scipy.sparse.csgraph import dijkstra
 
 from hsgm.mapping.layers import GeometricLayer, SemanticInstance
 from hsgm.planning import STOP, DecisionContext, HeuristicPlanner, PlannerAction, decompose
@@ -30,8 +31,6 @@ def bedroom() -> GeometricLayer:
 
 
 def test_diagonal_walking_graph_measures_straight_diagonals() -> None:
-    from scipy.sparse.csgraph import dijkstra
-
     nav = np.ones((5, 5), dtype=bool)
     graph, index = walking_graph(nav, 0.25, diagonal=True)
     walk = dijkstra(graph, directed=False, indices=index[0, 0])

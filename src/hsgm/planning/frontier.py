@@ -195,9 +195,10 @@ def walking_graph(
         (index[:-1, :], index[1:, :], None),
         (index[:, :-1], index[:, 1:], None),
     ]
-    if diagonal:
-        corners = nav[:-1, 1:] & nav[1:, :-1]
-        pairs += [(index[:-1, :-1], index[1:, 1:], corners), (index[:-1, 1:], index[1:, :-1], nav[:-1, :-1] & nav[1:, 1:])]
+    if diagonal:  # (i, j)-(i+1, j+1) needs (i, j+1) and (i+1, j) open; (i, j+1)-(i+1, j) needs (i, j) and (i+1, j+1)
+        down_open = nav[:-1, 1:] & nav[1:, :-1]
+        up_open = nav[:-1, :-1] & nav[1:, 1:]
+        pairs += [(index[:-1, :-1], index[1:, 1:], down_open), (index[:-1, 1:], index[1:, :-1], up_open)]
     for a, b, open_corner in pairs:
         both = (a >= 0) & (b >= 0)
         if open_corner is not None:
