@@ -12,6 +12,7 @@ import trimesh
 from hsgm.errors import SceneError
 from hsgm.scenes import load_scene, samples, save_scene
 from hsgm.scenes.io import sidecar_path
+from hsgm.scenes.model import Scene
 from hsgm.sim.renderer import Renderer
 from hsgm.types import Pose
 
@@ -82,3 +83,37 @@ def test_malformed_sidecar_names_the_field(tmp_path: Path) -> None:
     side.write_text(json.dumps(data))
     with pytest.raises(SceneError, match="'floors'"):
         load_scene(path)
+
+
+def _named_scene() -> Scene:
+    """The box room with fine-grained names on two of its instances."""
+    from dataclasses import replace
+
+    scene = samples.sample(sorted(samples.SAMPLES)[0])
+    ids = sorted(scene.instances)[:2]
+    named = {i: replace(scene.instances[i], name=f"fine name {i}") if i in ids else scene.instances[i] for i in scene.instances}
+    return replace(scene, instances=named)
+
+
+def test_fine_grained_names_round_trip_in_sidecar_v2(tmp_path: Path) -> None:
+    scene = _named_scene()
+    path = save_scene(scene, tmp_path / "named.glb")
+    raw = json.loads(sidecar_path(path).read_text())
+    assert raw["format"] == "hsgm-semantic/2"
+    back = load_scene(path)
+    assert back.instances == scene.instances
+    first = sorted(scene.instances)[0]
+    assert back.instances[first].label == f"fine name {first}"
+    assert back.content_hash() == scene.content_hash() != samples.sample(sorted(samples.SAMPLES)[0]).content_hash()
+
+
+def test_sidecar_v1_without_names_still_loads(tmp_path: Path) -> None:
+    scene = samples.sample(sorted(samples.SAMPLES)[0])
+    path = save_scene(scene, tmp_path / "old.glb")
+    side = sidecar_path(path)
+    raw = json.loads(side.read_text())
+    raw["format"] = "hsgm-semantic/1"
+    side.write_text(json.dumps(raw))
+    back = load_scene(path)
+    assert all(i.name is None and i.label == i.category for i in back.instances.values())
+    assert back.content_hash() == scene.content_hash()

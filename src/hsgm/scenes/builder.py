@@ -59,10 +59,11 @@ class SceneBuilder:
         room_id: int | None = None,
         color_name: str | None = None,
         texture: str = "plain",
+        name: str | None = None,
     ) -> int:
-        """Register an instance and return its id (ids are dense, from 0)."""
+        """Register an instance and return its id (ids are dense, from 0); `name` is its fine-grained name."""
         iid = len(self.instances)
-        self.instances[iid] = Instance(iid, category, room_id, color_name, texture)
+        self.instances[iid] = Instance(iid, category, room_id, color_name, texture, name)
         return iid
 
     def add_mesh(

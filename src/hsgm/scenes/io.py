@@ -19,7 +19,8 @@ from hsgm.errors import SceneError
 from hsgm.geometry.frames import habitat_to_internal, internal_to_habitat
 from hsgm.scenes.model import Doorway, Floor, Instance, Room, Scene
 
-SIDECAR_FORMAT = "hsgm-semantic/1"
+SIDECAR_FORMAT = "hsgm-semantic/2"  # 2 adds each instance's fine-grained `name`
+READABLE_SIDECAR_FORMATS = ("hsgm-semantic/1", SIDECAR_FORMAT)
 MESH_SUFFIXES = (".glb", ".gltf", ".ply", ".obj")
 _NODE = re.compile(r"instance_(\d+)")
 
@@ -187,7 +188,8 @@ def _sidecar(scene: Scene) -> dict[str, Any]:
         "name": scene.name,
         "frame": "habitat (y up, metres)",
         "instances": [
-            {"id": i.id, "category": i.category, "room_id": i.room_id, "color_name": i.color_name, "texture": i.texture}
+            {"id": i.id, "category": i.category, "room_id": i.room_id, "color_name": i.color_name, "texture": i.texture,
+             **({"name": i.name} if i.name is not None else {})}
             for i in sorted(scene.instances.values(), key=lambda i: i.id)
         ],
         "rooms": [
@@ -205,6 +207,10 @@ def _sidecar(scene: Scene) -> dict[str, Any]:
     }
 
 
+def _optional_str(value: Any) -> str | None:
+    return None if value is None else str(value)
+
+
 def _floor_height(scene: Scene, index: int) -> float:
     return next((f.height for f in scene.floors if f.index == index), 0.0)
 
@@ -217,11 +223,13 @@ def _read_sidecar(path: Path) -> dict[str, Any]:
     field = "?"
     try:
         field = "format"
-        if raw.get("format") != SIDECAR_FORMAT:
-            raise SceneError(f"{path}: field 'format' must be '{SIDECAR_FORMAT}', got {raw.get('format')!r}")
+        if raw.get("format") not in READABLE_SIDECAR_FORMATS:
+            raise SceneError(f"{path}: field 'format' must be one of {', '.join(READABLE_SIDECAR_FORMATS)}, "
+                             f"got {raw.get('format')!r}")
         field = "instances"
         instances = {
-            int(i["id"]): Instance(int(i["id"]), str(i["category"]), i.get("room_id"), i.get("color_name"), i.get("texture", "plain"))
+            int(i["id"]): Instance(int(i["id"]), str(i["category"]), i.get("room_id"), i.get("color_name"),
+                                   i.get("texture", "plain"), _optional_str(i.get("name")))
             for i in raw["instances"]
         }
         field = "rooms"

@@ -27,6 +27,12 @@ class Instance:
     room_id: int | None = None
     color_name: str | None = None
     texture: str = "plain"  # procedural pattern the renderer modulates colour with
+    name: str | None = None  # fine-grained raw name ("floor lamp", "dumbbell rack"); None = the category
+
+    @property
+    def label(self) -> str:
+        """The most specific name known: the fine-grained `name`, else the mpcat40 `category`."""
+        return self.name or self.category
 
 
 @dataclass(frozen=True)
@@ -152,6 +158,8 @@ class Scene:
         for iid in sorted(self.instances):
             inst = self.instances[iid]
             h.update(repr((iid, inst.category, inst.room_id, inst.color_name, inst.texture)).encode())
+            if inst.name is not None:  # hashed only when set, so scenes without names hash as before
+                h.update(repr(("name", inst.name)).encode())
         for r in self.rooms:
             h.update(repr((r.id, r.type, r.floor, np.round(r.polygon, 4).tolist())).encode())
         for f in self.floors:
