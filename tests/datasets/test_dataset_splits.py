@@ -25,6 +25,7 @@ from hsgm.scenes.io import load_scene
 from hsgm.scenes.samples import l_corridor, staircase, two_room_house
 
 runner = CliRunner()
+R2R = "r2r/val_unseen/val_unseen.json.gz"  # in the vlnce_dir fixture (tests/datasets/conftest.py)
 
 
 @pytest.fixture()
@@ -70,8 +71,8 @@ def test_rxr_and_objectnav_file_names(data: Path) -> None:
     assert raw["goals_by_category"] and all(e["goals"] == [] for e in raw["episodes"])
 
 
-def test_names_and_paths_resolve_and_unknown_ones_are_refused(data: Path, examples_dir: Path) -> None:
-    f = examples_dir / "r2r" / "val_unseen" / "val_unseen.json.gz"
+def test_names_and_paths_resolve_and_unknown_ones_are_refused(data: Path, vlnce_dir: Path) -> None:
+    f = vlnce_dir / R2R
     assert resolve_dataset(str(f)) == f
     with pytest.raises(DatasetError, match="built-in split"):
         resolve_dataset("synth-r2r/nope")
@@ -80,27 +81,28 @@ def test_names_and_paths_resolve_and_unknown_ones_are_refused(data: Path, exampl
         scene_path("../../etc/passwd")
 
 
-def test_cli_validate_ok_and_error(examples_dir: Path, tmp_path: Path) -> None:
-    ok = runner.invoke(app, ["validate", str(examples_dir / "r2r" / "val_unseen" / "val_unseen.json.gz")])
+def test_cli_validate_ok_and_error(vlnce_dir: Path, tmp_path: Path) -> None:
+    ok = runner.invoke(app, ["validate", str(vlnce_dir / R2R)])
     assert ok.exit_code == 0 and ok.stdout.strip() == "2 episodes, 1 scenes"
-    data = read_json(examples_dir / "r2r" / "val_unseen" / "val_unseen.json.gz")
+    data = read_json(vlnce_dir / R2R)
     data["episodes"][1]["start_rotation"] = [0, 0, "x", 1]
     bad = tmp_path / "bad.json"
     bad.write_text(json.dumps(data))
     res = runner.invoke(app, ["validate", str(bad)])
     assert res.exit_code == 2
-    assert str(bad) in res.stderr and "episode 8" in res.stderr and "start_rotation[2]" in res.stderr
+    assert str(bad) in res.stderr and "episode 4" in res.stderr and "start_rotation[2]" in res.stderr
 
 
-def test_cli_stats_json(examples_dir: Path) -> None:
-    res = runner.invoke(app, ["stats", str(examples_dir / "r2r" / "val_unseen" / "val_unseen.json.gz"), "--json"])
+def test_cli_stats_json(vlnce_dir: Path) -> None:
+    res = runner.invoke(app, ["stats", str(vlnce_dir / R2R), "--json"])
     assert res.exit_code == 0
     stats = json.loads(res.stdout)
     assert stats["episodes"] == 2 and stats["scenes"] == 1
-    assert stats["geodesic_mean"] == pytest.approx(6.42) and stats["geodesic_median"] == pytest.approx(6.42)
+    assert stats["geodesic_mean"] == pytest.approx((8.0 + 4.0) / 2) and stats["geodesic_median"] == pytest.approx(6.0)
+    assert stats["geodesic_min"] == pytest.approx(4.0) and stats["geodesic_max"] == pytest.approx(8.0)
     assert stats["reference_points_mean"] == pytest.approx(3.0)  # 4 and 2 points
     assert stats["multi_floor_fraction"] == 0.0
-    assert stats["instruction_words_mean"] == pytest.approx((18 + 5) / 2)
+    assert stats["instruction_words_mean"] == pytest.approx((19 + 4) / 2)  # words split at spaces
 
 
 def test_cli_generate_on_a_scene_file(tmp_path: Path, data: Path) -> None:
