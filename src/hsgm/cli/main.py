@@ -2,7 +2,11 @@
 
 from __future__ import annotations
 
+import os
+import signal
 import sys
+import threading
+from types import FrameType
 
 import typer
 
@@ -18,7 +22,7 @@ app = typer.Typer(
 
 
 def _register() -> None:
-    from hsgm.cli import bench, dataset, scene
+    from hsgm.cli import bench, config, dataset, scene
     from hsgm.cli.demo import demo_command
     from hsgm.cli.eval import eval_command
     from hsgm.cli.report import report_command
@@ -26,22 +30,43 @@ def _register() -> None:
     app.add_typer(scene.app, name="scene", help="Inspect, render and generate scenes.")
     app.add_typer(dataset.app, name="dataset", help="Validate, inspect and generate VLN-CE datasets.")
     app.add_typer(bench.app, name="bench", help="Benchmarks that print one JSON object.")
+    app.add_typer(config.app, name="config", help="Show the resolved experiment tree of a preset and --set overrides.")
     app.command("eval")(eval_command)
     app.command("demo")(demo_command)
     app.command("report")(report_command)
 
 
+class Interrupted(BaseException):
+    """Ctrl-C (SIGINT). Not a KeyboardInterrupt: typer turns those into a silent exit 130."""
+
+
+def _on_sigint(signum: int, frame: FrameType | None) -> None:
+    raise Interrupted
+
+
 def main() -> None:
     """Console entry point."""
     _register()
+    signal.signal(signal.SIGINT, _on_sigint)
     try:
         app()
     except HsgmError as exc:
         print(f"hsgm: error: {exc}", file=sys.stderr)
         sys.exit(2)
-    except KeyboardInterrupt:
-        print("hsgm: interrupted", file=sys.stderr)
-        sys.exit(130)
+    except (Interrupted, KeyboardInterrupt):
+        _exit_interrupted()
+
+
+def _exit_interrupted() -> None:
+    """Say so and exit 130; episodes still running on threads are not waited for (every finished
+    one is already on disk, and the run's `with` blocks have released what they held)."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+    print("hsgm: interrupted", file=sys.stderr)
+    if any(t.is_alive() and not t.daemon for t in threading.enumerate() if t is not threading.main_thread()):
+        sys.stdout.flush()
+        sys.stderr.flush()
+        os._exit(130)
+    sys.exit(130)
 
 
 if __name__ == "__main__":

@@ -3,11 +3,12 @@
 from __future__ import annotations
 
 from collections.abc import Callable, Mapping
-from typing import Any
+from dataclasses import dataclass, field, fields
+from typing import Any, Literal
 
 from hsgm.errors import ConfigError
 from hsgm.perception.base import Segmenter
-from hsgm.perception.ground_truth import GroundTruthSegmenter
+from hsgm.perception.ground_truth import DEFAULT_MIN_PIXELS, GroundTruthSegmenter
 from hsgm.perception.yoloe import YoloEConfig, YoloESegmenter
 
 
@@ -19,6 +20,27 @@ def _ground_truth(**kwargs: Any) -> Segmenter:
 def _yoloe(**kwargs: Any) -> Segmenter:
     """kwargs: the fields of `YoloEConfig` (weights, text_encoder, conf, ...)."""
     return YoloESegmenter.from_config(YoloEConfig(**kwargs))
+
+
+@dataclass(frozen=True)
+class SegmenterConfig:
+    """Which segmenter the agent runs, and its settings."""
+
+    kind: Literal["gt", "yoloe"] = "gt"  # gt: the simulator's instance ids; yoloe: YOLO-E on the RGB views
+    min_pixels: int = DEFAULT_MIN_PIXELS  # gt: instances covering fewer pixels of a view are dropped
+    yoloe: YoloEConfig = field(default_factory=YoloEConfig)  # yoloe: weights, vocabulary, thresholds
+
+    def __post_init__(self) -> None:
+        if self.kind not in SEGMENTERS:
+            raise ConfigError(f"unknown segmenter '{self.kind}': choose one of {sorted(SEGMENTERS)}")
+        if self.min_pixels < 1:
+            raise ConfigError(f"SegmenterConfig.min_pixels must be >= 1, got {self.min_pixels}")
+
+    def factory_kwargs(self) -> dict[str, Any]:
+        """The keyword arguments of `make_segmenter(self.kind, ...)` (gt also needs `instance_table`)."""
+        if self.kind == "gt":
+            return {"min_pixels": self.min_pixels}
+        return {f.name: getattr(self.yoloe, f.name) for f in fields(self.yoloe)}
 
 
 SEGMENTERS: Mapping[str, Callable[..., Segmenter]] = {
