@@ -126,3 +126,30 @@ def test_hsgm_map_routes_masks_to_the_active_floor() -> None:
     assert hsgm.semantic(floor=0).instances and not hsgm.semantic(floor=1).instances
     assert len(hsgm.geometric().nav_points) > 1000
     assert set(hsgm.last_timings_ms) == {"geometric", "semantic"}
+
+
+def _overlap_ratio_reference(a: np.ndarray, b: np.ndarray, voxel_size: float, distance: float) -> float:
+    """The KD-tree over all of the larger set (the implementation before the box crop)."""
+    from scipy.spatial import cKDTree
+
+    from hsgm.geometry.voxels import unpack_keys
+
+    small, large = (a, b) if len(a) <= len(b) else (b, a)
+    tree = cKDTree(unpack_keys(large).astype(np.float64) * voxel_size)
+    d, _ = tree.query(unpack_keys(small).astype(np.float64) * voxel_size, k=1, distance_upper_bound=distance + 1e-9)
+    return float(np.mean(np.isfinite(d)))
+
+
+def test_the_cropped_overlap_ratio_equals_the_full_kd_tree_on_random_sets() -> None:
+    from hsgm.geometry.voxels import pack_keys
+    from hsgm.mapping.semantic import _overlap_ratio
+
+    rng = np.random.default_rng(3)
+    for trial in range(200):
+        n_a, n_b = rng.integers(1, 300, 2)
+        spread = rng.integers(2, 30)
+        a = np.unique(pack_keys(rng.integers(-spread, spread, (n_a, 3))))
+        shift = rng.integers(-2 * spread, 2 * spread, 3) * (trial % 3 != 0)
+        b = np.unique(pack_keys(rng.integers(-spread, spread, (n_b, 3)) + shift))
+        for distance in (0.05, 0.1, 0.12):
+            assert _overlap_ratio(a, b, 0.05, distance) == _overlap_ratio_reference(a, b, 0.05, distance)

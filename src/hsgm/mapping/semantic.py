@@ -10,6 +10,10 @@ nearest-point overlap >= 25 % within 1 m) -- this catches partial views. Masks g
 `min_points` points are dropped. Instances keep their voxel keys (memory
 bounded by the objects' surface area), label, mean colour, observation count
 and floor.
+
+A step's cost follows its masks, not the map: the candidates of a mask come from
+per-id arrays of labels and voxel bounds in one array operation, and a snapshot
+re-freezes only the instances that changed.
 """
 
 from __future__ import annotations
@@ -46,6 +50,45 @@ class _Instance:
     def ijk_bounds(self) -> tuple[Int64Array, Int64Array]:
         ijk = unpack_keys(self.keys)
         return ijk.min(axis=0), ijk.max(axis=0)
+
+
+class _Bounds:
+    """Per instance id (dense, never reused): label code, voxel-index box and liveness."""
+
+    def __init__(self) -> None:
+        self.lo = np.zeros((0, 3), dtype=np.int64)
+        self.hi = np.zeros((0, 3), dtype=np.int64)
+        self.label = np.zeros(0, dtype=np.int64)
+        self.alive = np.zeros(0, dtype=bool)
+        self._codes: dict[str, int] = {}
+
+    def code(self, label: str) -> int:
+        return self._codes.setdefault(label, len(self._codes))
+
+    def set(self, inst: _Instance) -> None:
+        """Record (or refresh) the box of `inst` from its keys."""
+        i = inst.id
+        if i >= len(self.alive):
+            n = max(64, 2 * len(self.alive), i + 1)
+            self.lo, self.hi = _grown(self.lo, n), _grown(self.hi, n)
+            self.label, self.alive = _grown(self.label, n), _grown(self.alive, n)
+        self.lo[i], self.hi[i] = inst.ijk_bounds()
+        self.label[i], self.alive[i] = self.code(inst.label), True
+
+    def near(self, label: str, lo: Int64Array, hi: Int64Array, margin: int) -> Int64Array:
+        """Ascending ids of live instances of `label` whose boxes come within `margin` voxels of [lo, hi]."""
+        code = self._codes.get(label)
+        if code is None:
+            return np.zeros(0, dtype=np.int64)
+        ok = self.alive & (self.label == code)
+        ok &= np.all(lo <= self.hi + margin, axis=1) & np.all(self.lo <= hi + margin, axis=1)
+        return np.flatnonzero(ok)
+
+
+def _grown(a: np.ndarray, n: int) -> np.ndarray:
+    out = np.zeros((n, *a.shape[1:]), dtype=a.dtype)
+    out[: len(a)] = a
+    return out
 
 
 class _ViewPixels:
@@ -85,6 +128,8 @@ class SemanticMap:
     def __init__(self, config: SemanticConfig | None = None) -> None:
         self.config = config or SemanticConfig()
         self._instances: dict[int, _Instance] = {}
+        self._bounds = _Bounds()
+        self._frozen_by_id: dict[int, SemanticInstance] = {}  # snapshot entries of unchanged instances
         self._next_id = 0
         self._version = 0
         self._cached: tuple[int, SemanticLayer] | None = None
@@ -109,7 +154,11 @@ class SemanticMap:
 
     def snapshot(self) -> SemanticLayer:
         if self._cached is None or self._cached[0] != self._version:
-            layer = SemanticLayer(tuple(self._frozen(i) for i in sorted(self._instances.values(), key=lambda i: i.id)))
+            frozen = self._frozen_by_id
+            for iid in sorted(self._instances):
+                if iid not in frozen:
+                    frozen[iid] = self._frozen(self._instances[iid])
+            layer = SemanticLayer(tuple(frozen[iid] for iid in sorted(self._instances)))
             self._cached = (self._version, layer)
         return self._cached[1]
 
@@ -133,11 +182,15 @@ class SemanticMap:
         if not matches:
             iid = self._next_id
             self._next_id += 1
-            self._instances[iid] = _Instance(iid, mask.category, keys, colors.sum(axis=0), len(colors), 1, floor_index)
+            inst = _Instance(iid, mask.category, keys, colors.sum(axis=0), len(colors), 1, floor_index)
+            self._instances[iid] = inst
+            self._bounds.set(inst)
             return iid
         target = self._instances[matches[0]]
         for other_id in matches[1:]:
             other = self._instances.pop(other_id)
+            self._bounds.alive[other_id] = False
+            self._frozen_by_id.pop(other_id, None)
             target.keys = np.union1d(target.keys, other.keys)
             target.color_sum = target.color_sum + other.color_sum
             target.n_color += other.n_color
@@ -147,6 +200,8 @@ class SemanticMap:
         target.n_color += len(colors)
         target.n_observations += 1
         target.floor_index = floor_index
+        self._bounds.set(target)
+        self._frozen_by_id.pop(target.id, None)
         return target.id
 
     def _matches(self, label: str, keys: Int64Array) -> list[int]:
@@ -154,10 +209,7 @@ class SemanticMap:
         cfg = self.config
         lo, hi = _bounds(keys)
         margin = int(np.ceil(cfg.fallback_max_gap_m / cfg.voxel_size_m))
-        cands = [
-            i for i in self._instances.values()
-            if i.label == label and _boxes_touch(lo, hi, *i.ijk_bounds(), margin)
-        ]  # fmt: skip
+        cands = [self._instances[int(i)] for i in self._bounds.near(label, lo, hi, margin)]
         if not cands:
             return []
         iou = np.array([_iou(keys, c.keys) for c in cands])
@@ -192,10 +244,6 @@ def _bounds(keys: Int64Array) -> tuple[Int64Array, Int64Array]:
     return ijk.min(axis=0), ijk.max(axis=0)
 
 
-def _boxes_touch(lo_a: Int64Array, hi_a: Int64Array, lo_b: Int64Array, hi_b: Int64Array, margin: int) -> bool:
-    return bool(np.all(lo_a <= hi_b + margin) and np.all(lo_b <= hi_a + margin))
-
-
 def _iou(a: Int64Array, b: Int64Array) -> float:
     """3D IoU of two sorted distinct voxel-key sets."""
     inter = len(np.intersect1d(a, b, assume_unique=True))
@@ -203,8 +251,24 @@ def _iou(a: Int64Array, b: Int64Array) -> float:
 
 
 def _overlap_ratio(a: Int64Array, b: Int64Array, voxel_size: float, distance: float) -> float:
-    """Share of the smaller set's voxels within `distance` (m) of a voxel of the other set."""
+    """Share of the smaller set's voxels within `distance` (m) of a voxel of the other set.
+
+    Only the voxels of each set inside the other's box grown by `distance` can be near:
+    the KD-tree is built on those alone (same distances, so the same answer as on all).
+    """
     small, large = (a, b) if len(a) <= len(b) else (b, a)
-    tree = cKDTree(unpack_keys(large).astype(np.float64) * voxel_size)
-    d, _ = tree.query(unpack_keys(small).astype(np.float64) * voxel_size, k=1, distance_upper_bound=distance + 1e-9)
-    return float(np.mean(np.isfinite(d)))
+    s_ijk, l_ijk = unpack_keys(small), unpack_keys(large)
+    reach = int(np.ceil(distance / voxel_size)) + 1
+    q = s_ijk[_in_box(s_ijk, l_ijk.min(axis=0) - reach, l_ijk.max(axis=0) + reach)]
+    if not len(q):
+        return 0.0
+    near = l_ijk[_in_box(l_ijk, q.min(axis=0) - reach, q.max(axis=0) + reach)]
+    if not len(near):
+        return 0.0
+    tree = cKDTree(near.astype(np.float64) * voxel_size)
+    d, _ = tree.query(q.astype(np.float64) * voxel_size, k=1, distance_upper_bound=distance + 1e-9)
+    return int(np.count_nonzero(np.isfinite(d))) / len(small)
+
+
+def _in_box(ijk: Int64Array, lo: Int64Array, hi: Int64Array) -> npt.NDArray[np.bool_]:
+    return np.asarray(np.all((ijk >= lo) & (ijk <= hi), axis=1))
