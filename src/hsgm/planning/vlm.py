@@ -3,7 +3,7 @@ llama.cpp server, LM Studio, ...), on the `openai` package.
 
 Transient failures (429, 5xx, timeouts, broken bodies) are retried with bounded exponential
 backoff; an unparseable or illegal answer gets bounded corrective re-asks, then a safe fallback
-flagged in the `Decision`. Completions are cached on disk by a hash of the full request.
+flagged in the `Decision`. Completions are cached on disk by a hash of the server URL and the full request.
 The API key is read once from the environment (or given) and never logged or written.
 """
 
@@ -152,7 +152,7 @@ class VLMPlanner:
         """The answer text for `messages` (cached, retried) and its usage."""
         t0 = time.perf_counter()
         req = self._request(messages, schema)
-        key = request_key(req)
+        key = request_key(req, str(self._client.base_url))
         if self._cache is not None and (hit := self._cache.get(key)) is not None:
             return hit.text, self._usage(hit.prompt_tokens, hit.completion_tokens, 0, t0)
         text, p_tok, c_tok, sent = self._send(req, schema)

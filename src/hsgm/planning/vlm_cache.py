@@ -1,8 +1,10 @@
-"""A disk cache of VLM completions keyed by a hash of the full request.
+"""A disk cache of VLM completions keyed by a hash of the server and the full request.
 
-The key covers the model, the messages (images included) and the sampling parameters, never
-the API key or the server URL, so a re-run of an evaluation replays for free and
-deterministically. A corrupted entry is ignored with a warning and rewritten.
+The key covers the server's base URL, the model, the messages (images included) and the
+sampling parameters, never the API key, so a re-run of an evaluation against the same server
+replays for free and deterministically, and a cache shared by runs against other servers never
+answers for one with another's completions. A corrupted entry is ignored with a warning and
+rewritten.
 """
 
 from __future__ import annotations
@@ -35,9 +37,11 @@ class CachedCompletion:
     model: str = ""
 
 
-def request_key(request: Mapping[str, Any]) -> str:
-    """SHA-256 of the request as canonical JSON (sorted keys, no whitespace)."""
-    blob = json.dumps(request, sort_keys=True, separators=(",", ":"), ensure_ascii=False, default=str)
+def request_key(request: Mapping[str, Any], base_url: str) -> str:
+    """SHA-256 of the server's base URL (trailing '/' ignored) and the request, as canonical JSON
+    (sorted keys, no whitespace)."""
+    keyed = {"base_url": base_url.rstrip("/"), "request": request}
+    blob = json.dumps(keyed, sort_keys=True, separators=(",", ":"), ensure_ascii=False, default=str)
     return hashlib.sha256(blob.encode("utf-8")).hexdigest()
 
 
