@@ -1,13 +1,12 @@
-"""Whole episodes through the runner: oracle success, a bad episode, kill -9 and resume."""
+"""Whole episodes through the runner: oracle success, a bad episode, kill -9 and resume, parallel = serial."""
 
 from __future__ import annotations
 
 import json
+import math
 import os
 import signal
 import subprocess
-import sys
-import time
 from pathlib import Path
 
 import numpy as np
@@ -15,7 +14,10 @@ import pytest
 
 from hsgm.eval.episode import EpisodeSettings
 from hsgm.eval.runner import RunConfig, run_evaluation
-from tests.eval.tiny_dataset import write_tiny_dataset
+from hsgm.planning.mock_server import MockReply, MockVLMServer
+from hsgm.planning.vlm import VLMSettings
+from tests.cli.gated_vlm import child_env, eval_command, gated_server, vlm_flags
+from tests.eval.tiny_dataset import ROUTES, write_tiny_dataset
 
 
 def test_oracle_episode_succeeds_in_a_two_room_house(tmp_path: Path) -> None:
@@ -35,50 +37,79 @@ def test_a_bad_episode_fails_alone_with_a_clear_error(tmp_path: Path) -> None:
     summary = run_evaluation(str(data), settings, RunConfig(progress=False), tmp_path / "run")
     recs = {r["episode_id"]: r for r in map(json.loads, (tmp_path / "run/episodes.jsonl").read_text().splitlines())}
     assert "episode 0: field 'start_position'" in recs["0"]["error"]
+    # internal (1.3, 1.2, 0.0) is written in the file as habitat's [1.3, 0.0, -1.2]: the error speaks the file's frame
+    assert "[1.3, 0.0, -1.2] is off the navigable surface" in recs["0"]["error"]
     assert recs["1"]["error"] is None and recs["1"]["metrics"]["success"] == 1.0
     assert summary["episodes"] == 2 and summary["failures"] == 1 and summary["success"] == 0.5
 
 
-def test_vlm_server_down_fails_episodes_after_bounded_retries(tmp_path: Path) -> None:
-    from hsgm.planning.vlm import VLMSettings
-
-    scenes, data = write_tiny_dataset(tmp_path, n=1)
-    vlm = VLMSettings(base_url="http://127.0.0.1:9/v1", retries=1, backoff_s=0.01, timeout_s=2.0)
-    settings = EpisodeSettings(planner="vlm", scenes_dir=scenes, save_images=False, vlm=vlm)
-    os.environ.setdefault("OPENAI_API_KEY", "sk-test-not-a-real-key")
+def test_ndtw_without_a_reference_stays_undefined_and_summary_json_is_strict(tmp_path: Path) -> None:
+    scenes, data = write_tiny_dataset(tmp_path, n=2, bad_start=True)  # no _gt file: nDTW has no reference
+    settings = EpisodeSettings(planner="oracle", scenes_dir=scenes, save_images=False)
     summary = run_evaluation(str(data), settings, RunConfig(progress=False), tmp_path / "run")
+    assert summary["failures"] == 1 and math.isnan(summary["ndtw"]) and math.isnan(summary["sdtw"])
+
+    def refuse(constant: str) -> None:
+        raise ValueError(f"summary.json holds {constant}")
+
+    written = json.loads((tmp_path / "run/summary.json").read_text(), parse_constant=refuse)
+    assert written["ndtw"] is None and written["sdtw"] is None and written["success"] == 0.5
+    assert "| 2 | 50.0 | " in (tmp_path / "run/summary.md").read_text() and "| - | - |" in (tmp_path / "run/summary.md").read_text()
+
+
+def test_vlm_failing_mid_run_fails_episodes_after_bounded_retries(tmp_path: Path) -> None:
+    scenes, data = write_tiny_dataset(tmp_path, n=1)
+    with MockVLMServer(responder=lambda body: MockReply(status=503)) as server:  # /models answers: preflight passes
+        vlm = VLMSettings(base_url=server.base_url, retries=1, backoff_s=0.01, timeout_s=5.0)
+        settings = EpisodeSettings(planner="vlm", scenes_dir=scenes, save_images=False, vlm=vlm)
+        os.environ.setdefault("OPENAI_API_KEY", "sk-test-not-a-real-key")
+        summary = run_evaluation(str(data), settings, RunConfig(progress=False), tmp_path / "run")
+        sent = len(server.completions())
     rec = json.loads((tmp_path / "run/episodes.jsonl").read_text())
-    assert rec["error"] and summary["failures"] == 1
+    assert "failed 2 times" in rec["error"] and summary["failures"] == 1
+    assert sent == 2  # one request and its one retry, then the episode failed
 
 
 def test_kill_minus_nine_then_resume_records_every_episode_once(tmp_path: Path) -> None:
     scenes, data = write_tiny_dataset(tmp_path, n=4)
     out = tmp_path / "run"
-    cmd = [sys.executable, "-m", "hsgm.cli.main", "eval", "--dataset", str(data), "--scenes-dir", str(scenes),
-           "--planner", "oracle", "--out", str(out), "--no-images", "--json"]
-    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
     log = out / "episodes.jsonl"
-    deadline = time.time() + 240
-    while time.time() < deadline and (not log.exists() or len(log.read_text().splitlines()) < 1):
-        time.sleep(0.2)
-    os.killpg(proc.pid, signal.SIGKILL)
-    proc.wait()
-    first = log.read_text().splitlines()
-    assert 1 <= len(first) < 4, "the run should have been killed part-way"
-    done = subprocess.run([*cmd, "--resume"], capture_output=True, text=True, timeout=600)
+    with gated_server(ROUTES[1][2]) as (server, gate):  # episode 1's requests wait: the run is caught there
+        cmd = eval_command(data, scenes, out, *vlm_flags(server))
+        with open(tmp_path / "stderr.txt", "wb") as err:
+            proc = subprocess.Popen(cmd, env=child_env(), stdout=subprocess.DEVNULL, stderr=err, start_new_session=True)
+            reached = gate.reached.wait(300)
+            os.killpg(proc.pid, signal.SIGKILL)
+            proc.wait()
+        assert reached, f"episode 1 never asked the VLM: {(tmp_path / 'stderr.txt').read_text()[-2000:]}"
+        assert [json.loads(x)["episode_id"] for x in log.read_text().splitlines()] == ["0"]
+        gate.release.set()
+        done = subprocess.run([*cmd, "--resume"], env=child_env(), capture_output=True, text=True, timeout=600)
     assert done.returncode == 0, done.stderr
+    assert "taking over the stale lock of PID" in done.stderr  # kill -9 left its lock file behind
     ids = [json.loads(x)["episode_id"] for x in log.read_text().splitlines()]
     assert sorted(ids) == ["0", "1", "2", "3"]
     assert json.loads(done.stdout.strip().splitlines()[-1])["episodes"] == 4
+    assert not (out / "run.lock").exists()
 
 
-@pytest.mark.parametrize("flag", ["--workers", "--concurrency"])
-def test_parallel_runs_give_the_same_results(tmp_path: Path, flag: str) -> None:
+def _outcome(run_dir: Path) -> dict[str, dict[str, object]]:
+    keys = ("error", "metrics", "steps", "decisions", "stopped", "trajectory")
+    recs = map(json.loads, (run_dir / "episodes.jsonl").read_text().splitlines())
+    return {r["episode_id"]: {k: r.get(k) for k in keys} for r in recs}
+
+
+@pytest.mark.slow
+def test_parallel_runs_give_the_same_results_as_a_serial_run(tmp_path: Path) -> None:
     scenes, data = write_tiny_dataset(tmp_path, n=2)
     settings = EpisodeSettings(planner="oracle", scenes_dir=scenes, save_images=False)
-    run = RunConfig(progress=False, **({"workers": 2} if flag == "--workers" else {"concurrency": 2}))
-    summary = run_evaluation(str(data), settings, run, tmp_path / "run")
-    assert summary["episodes"] == 2 and summary["failures"] == 0 and summary["success"] == 1.0
+    run_evaluation(str(data), settings, RunConfig(progress=False), tmp_path / "serial")
+    serial = _outcome(tmp_path / "serial")
+    assert sorted(serial) == ["0", "1"] and all(r["error"] is None for r in serial.values())
+    for name, run in (("threads", RunConfig(progress=False, concurrency=2)),
+                      ("ray", RunConfig(progress=False, workers=2))):
+        run_evaluation(str(data), settings, run, tmp_path / name)
+        assert _outcome(tmp_path / name) == serial, name
 
 
 def test_images_map_and_reports_come_out_of_a_run(tmp_path: Path) -> None:

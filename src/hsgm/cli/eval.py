@@ -10,6 +10,7 @@ from typing import Annotated, Any
 import typer
 
 from hsgm.cli.common import print_json, to_jsonable
+from hsgm.errors import ConfigError
 
 PlannerName = Annotated[str, typer.Option(help="heuristic | oracle | vlm")]
 
@@ -24,7 +25,10 @@ def eval_command(
     every: Annotated[int, typer.Option(min=1, help="every K-th episode (a sample over all scenes)")] = 1,
     out: Annotated[Path, typer.Option(help="run directory")] = Path("runs/eval"),
     json_out: Annotated[bool, typer.Option("--json", help="print the summary JSON as the last line")] = False,
-    resume: Annotated[bool, typer.Option(help="continue a run: skip episodes already in OUT/episodes.jsonl")] = False,
+    resume: Annotated[bool, typer.Option(help="continue a run: skip episodes already in OUT/episodes.jsonl "
+                                               "(refused when the settings differ from OUT/run.json)")] = False,
+    retry_failed: Annotated[bool, typer.Option(help="with --resume: run the failed episodes again "
+                                                     "(their old errors stay in the record's history)")] = False,
     workers: Annotated[int, typer.Option(min=1, help="worker processes (Ray on this machine when > 1)")] = 1,
     concurrency: Annotated[int, typer.Option(min=1, help="episodes in flight per worker (for network-bound planners)")] = 1,
     ray_address: Annotated[str | None, typer.Option(help="join this Ray cluster (e.g. auto or host:port)")] = None,
@@ -37,8 +41,9 @@ def eval_command(
     vlm_base_url: Annotated[str | None, typer.Option(help="OpenAI-compatible server, e.g. http://127.0.0.1:8000/v1")] = None,
     vlm_model: Annotated[str, typer.Option(help="model name as the server knows it")] = "gpt-4o",
     vlm_api_key_env: Annotated[str, typer.Option(help="environment variable that holds the API key")] = "OPENAI_API_KEY",
-    vlm_cache: Annotated[Path | None, typer.Option(help="completion cache directory (default OUT/vlm_cache)")] = None,
-    vlm_timeout: Annotated[float, typer.Option(help="seconds per VLM request")] = 120.0,
+    vlm_cache: Annotated[Path | None, typer.Option(help="completion cache directory (default OUT/vlm_cache); keyed "
+                                                         "by server URL, model and request, so it may be shared")] = None,
+    vlm_timeout: Annotated[float, typer.Option(help="seconds per VLM request (> 0)")] = 120.0,
 ) -> None:
     """Evaluate a planner; writes OUT/episodes.jsonl, summary.json and summary.md."""
     from hsgm.agent.config import agent_config_for
@@ -47,6 +52,8 @@ def eval_command(
     from hsgm.planning.vlm import VLMSettings
     from hsgm.sim.env import EnvConfig
 
+    if not vlm_timeout > 0:
+        raise ConfigError(f"--vlm-timeout must be > 0 seconds, got {vlm_timeout}")
     agent = agent_config_for(action_space)  # type: ignore[arg-type]
     vlm = VLMSettings(base_url=vlm_base_url, model=vlm_model, api_key_env=vlm_api_key_env, timeout_s=vlm_timeout,
                       cache_dir=str(vlm_cache or (out / "vlm_cache")))
@@ -55,8 +62,8 @@ def eval_command(
                                env=EnvConfig(action_space=action_space, max_steps=max_steps),  # type: ignore[arg-type]
                                vlm=vlm, scenes_dir=scenes_dir, episode_time_limit_s=episode_time_limit,
                                objectnav_success_m=objectnav_success, save_images=images)
-    run = RunConfig(workers=workers, concurrency=concurrency, ray_address=ray_address, resume=resume, limit=limit, every=every,
-                    progress=not json_out)
+    run = RunConfig(workers=workers, concurrency=concurrency, ray_address=ray_address, resume=resume, retry_failed=retry_failed,
+                    limit=limit, every=every, progress=not json_out)
     if ablations:
         summary = _run_ablations(dataset, settings, run, out, ablations)
     else:
@@ -82,12 +89,15 @@ def _run_one(dataset: str, settings: Any, run: Any, out: Path) -> dict[str, Any]
 
 def _run_ablations(dataset: str, settings: Any, run: Any, out: Path, spec: str) -> dict[str, Any]:
     from hsgm.eval.ablations import write_ablation_tables
+    from hsgm.eval.run_dir import RunLock, prepare_run_dir
     from hsgm.presets import ablation, expand_ablations
 
     results: dict[str, dict[str, Any]] = {}
-    for name in expand_ablations(spec):
-        preset_settings = replace(settings, agent=ablation(name)(settings.agent))
-        results[name] = _run_one(dataset, preset_settings, run, out / name)
-    write_ablation_tables(out, results)
-    (out / "ablations.json").write_text(json.dumps(to_jsonable(results), indent=1))
+    names = expand_ablations(spec)
+    with RunLock(prepare_run_dir(out)):  # each preset's run also holds its own OUT/<preset>
+        for name in names:
+            preset_settings = replace(settings, agent=ablation(name)(settings.agent))
+            results[name] = _run_one(dataset, preset_settings, run, out / name)
+        write_ablation_tables(out, results)
+        (out / "ablations.json").write_text(json.dumps(to_jsonable(results), indent=1))
     return results.get("full", next(iter(results.values())))

@@ -22,6 +22,8 @@ app = typer.Typer(
 
 
 def _register() -> None:
+    if app.registered_commands:  # main() called again in one process (tests)
+        return
     from hsgm.cli import bench, config, dataset, scene
     from hsgm.cli.demo import demo_command
     from hsgm.cli.eval import eval_command

@@ -2,6 +2,8 @@
 
 A `Where` carries the context (file, episode id); the `read_*` helpers take one
 field of a JSON record, check its type and finiteness, and raise `DatasetError`.
+Positions in messages are in the file's frame (habitat's, y up), as the user wrote
+them: `file_point` turns an internal (z-up) point back into it.
 """
 
 from __future__ import annotations
@@ -15,6 +17,7 @@ from typing import Any
 import numpy as np
 
 from hsgm.errors import DatasetError
+from hsgm.geometry.frames import internal_to_habitat
 from hsgm.types import FloatArray
 
 _MISSING = object()
@@ -31,6 +34,12 @@ class Where:
         """A `DatasetError` naming file, episode and field, with a hint to fix it."""
         ep = f"episode {self.episode_id}" if self.episode_id is not None else "top level"
         return DatasetError(f"{self.file}: {ep}: field '{field}': {problem}; fix the file or regenerate it")
+
+
+def file_point(point_internal: Any, decimals: int = 3) -> list[float]:
+    """An internal (z-up) point as the episode file writes it: habitat's frame, y up, rounded."""
+    p = internal_to_habitat(np.asarray(point_internal, dtype=np.float64).reshape(3))
+    return [round(float(c), decimals) + 0.0 for c in p]  # + 0.0: no "-0.0"
 
 
 def _type_name(value: object) -> str:

@@ -6,6 +6,9 @@ recorded with its error and counts as a failure; the run goes on.
 
 from __future__ import annotations
 
+import hashlib
+import math
+import re
 import time
 import traceback
 from collections.abc import Callable
@@ -20,7 +23,7 @@ from hsgm.agent.records import MODULES
 from hsgm.datasets.dataset import Dataset
 from hsgm.datasets.formats import object_goals
 from hsgm.datasets.splits import scene_path
-from hsgm.errors import HsgmError
+from hsgm.errors import ConfigError, HsgmError
 from hsgm.eval.metrics import OBJECTNAV_SUCCESS_DISTANCE_M, SUCCESS_DISTANCE_M, episode_metrics, objectnav_metrics
 from hsgm.eval.records import DecisionEntry, EpisodeRecord, SubtaskEntry
 from hsgm.eval.scenes import LoadedScene, SceneCache
@@ -49,6 +52,12 @@ class EpisodeSettings:
     run_dir: Path | None = None
     dataset_name: str = ""
 
+    def __post_init__(self) -> None:
+        if not self.episode_time_limit_s > 0:  # NaN too
+            raise ConfigError(f"--episode-time-limit must be > 0 seconds, got {self.episode_time_limit_s}")
+        if not (self.objectnav_success_m > 0 and math.isfinite(self.objectnav_success_m)):
+            raise ConfigError(f"--objectnav-success must be a distance > 0 m, got {self.objectnav_success_m}")
+
 
 def run_episode(episode: Episode, dataset: Dataset, settings: EpisodeSettings, scenes: SceneCache) -> EpisodeRecord:
     """Run `episode` and return its record; errors become a record with `error` set."""
@@ -70,6 +79,17 @@ def _where(dataset: Dataset, episode: Episode) -> Any:
     from hsgm.datasets.validate import Where
 
     return Where(str(dataset.path), episode.episode_id)
+
+
+def _check_start(episode: Episode, dataset: Dataset, settings: EpisodeSettings, loaded: LoadedScene) -> None:
+    """Refuse a start off the navmesh, naming it as the file gives it (habitat frame)."""
+    from hsgm.datasets.validate import file_point
+
+    tolerance = settings.env.start_tolerance_m
+    if not loaded.navmesh.is_navigable(episode.start_position, tolerance):
+        raise _where(dataset, episode).fail(
+            "start_position", f"{file_point(episode.start_position)} is off the navigable surface of scene "
+            f"'{loaded.scene.name}' (none right under or over it within {tolerance} m; hsgm scene info shows it)")
 
 
 def _base_record(episode: Episode, settings: EpisodeSettings) -> dict[str, Any]:
@@ -167,6 +187,7 @@ def _build_agent(scene_loaded: LoadedScene, settings: EpisodeSettings) -> HSGMAg
 
 def _run(episode: Episode, dataset: Dataset, settings: EpisodeSettings, loaded: LoadedScene,
          base: dict[str, Any]) -> dict[str, Any]:
+    _check_start(episode, dataset, settings, loaded)
     env = NavEnv(loaded.scene, loaded.navmesh, settings.env)
     targets = _goal_targets(episode, dataset)
     agent = _build_agent(loaded, settings)
@@ -177,16 +198,14 @@ def _run(episode: Episode, dataset: Dataset, settings: EpisodeSettings, loaded: 
     deadline = time.perf_counter() + settings.episode_time_limit_s
     terminated = truncated = timed_out = False
     images_dir = _images_dir(settings, episode)
-    while not (terminated or truncated):
-        if time.perf_counter() > deadline:
-            timed_out = True
-            break
+    while not (terminated or truncated or timed_out):  # the limit is checked after a step: at least one runs
         obs = env.typed_observation()
         if images_dir is not None:
             frames.append(_save_frame(images_dir, settings, len(positions) - 1, obs.views["front"].rgb))
         action = agent.act(obs)
         _, _, terminated, truncated, _ = env.step(action)
         positions.append(env.pose.position.copy())
+        timed_out = time.perf_counter() > deadline and not (terminated or truncated)
     path = np.array(positions)
     if images_dir is not None:
         _save_map(images_dir, agent)
@@ -265,9 +284,18 @@ def _images_dir(settings: EpisodeSettings, episode: Episode) -> Path | None:
     return d
 
 
+_UNSAFE_NAME = re.compile(r"[^A-Za-z0-9_.-]")
+
+
 def safe_episode_dir(episode_id: str) -> str:
-    """The folder name of an episode's images under RUN_DIR/episodes/."""
-    return "".join(c if c.isalnum() or c in "-_." else "_" for c in episode_id)
+    """The folder name of an episode's images under RUN_DIR/episodes/: the id itself when it is a
+    plain name, else its safe characters plus a hash of the id (never '.', '..' or a path; distinct
+    ids stay apart). The records keep the id unchanged."""
+    text = str(episode_id)
+    safe = _UNSAFE_NAME.sub("_", text).strip(".")
+    if safe == text and safe:
+        return text
+    return f"{safe[:80] or 'episode'}-{hashlib.sha256(text.encode('utf-8')).hexdigest()[:10]}"
 
 
 MAP_FILE = "map.npz"  # per episode: the agent's final geometric map, for the rerun log

@@ -63,3 +63,4 @@ class EpisodeRecord(TypedDict, total=False):
     subtasks: list[SubtaskEntry]
     decision_log: list[DecisionEntry]
     frames: list[str]  # front-view frames for the episode video, relative to RUN_DIR
+    history: list[dict[str, object]]  # earlier failed attempts (--retry-failed), oldest first: error, wall_s

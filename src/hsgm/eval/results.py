@@ -3,6 +3,10 @@
 Each line is flushed and fsynced as it is written. A run killed mid-write can leave
 a partial last line: it is cut off when the log is opened again, so `--resume`
 re-runs that episode and every finished one stays recorded once.
+
+`--retry-failed` runs failed episodes again: the new record is appended (the old line
+stays) and carries the earlier attempts' errors in `history`; readers take the last
+record of each episode, at the place of its first.
 """
 
 from __future__ import annotations
@@ -20,7 +24,8 @@ EPISODES_FILE = "episodes.jsonl"
 
 
 def read_records(path: Path) -> tuple[list[dict[str, Any]], bool]:
-    """Records of a results file (first occurrence of each `episode_id`, in file order), read only.
+    """Records of a results file (the last record of each `episode_id`, in the order of the
+    first), read only.
 
     Returns them and whether a partial last line (a write cut short) was left out.
     Raises `HsgmError` naming the line when a complete line is not an episode record.
@@ -29,8 +34,7 @@ def read_records(path: Path) -> tuple[list[dict[str, Any]], bool]:
         return [], False
     lines = path.read_text(encoding="utf-8").split("\n")
     complete, partial = lines[:-1], bool(lines[-1].strip())
-    seen: set[str] = set()
-    out: list[dict[str, Any]] = []
+    latest: dict[str, dict[str, Any]] = {}
     for lineno, line in enumerate(complete, 1):
         if not line.strip():
             continue
@@ -40,17 +44,14 @@ def read_records(path: Path) -> tuple[list[dict[str, Any]], bool]:
             raise HsgmError(f"{path}:{lineno}: not a JSON line ({exc}); fix or remove that line") from exc
         if not isinstance(rec, dict) or "episode_id" not in rec:
             raise HsgmError(f"{path}:{lineno}: an episode record needs an 'episode_id' field")
-        key = str(rec["episode_id"])
-        if key not in seen:
-            seen.add(key)
-            out.append(rec)
-    return out, partial
+        latest[str(rec["episode_id"])] = rec  # a dict keeps the place of the first
+    return list(latest.values()), partial
 
 
 class ResultsLog:
     """Append-only JSON-lines log of episode results, keyed by `episode_id`."""
 
-    def __init__(self, run_dir: Path, resume: bool = False) -> None:
+    def __init__(self, run_dir: Path, resume: bool = False, retry_failed: bool = False) -> None:
         self.run_dir = Path(run_dir)
         self.path = self.run_dir / EPISODES_FILE
         self.run_dir.mkdir(parents=True, exist_ok=True)
@@ -60,7 +61,9 @@ class ResultsLog:
                 f"{self.path} already holds results: pass --resume to continue that run, or choose another --out"
             )
         self._cut_partial_tail()
-        self._done = {str(r["episode_id"]) for r in self.records()}
+        records = self.records()
+        self._failed = {str(r["episode_id"]): r for r in records if retry_failed and r.get("error")}
+        self._done = {str(r["episode_id"]) for r in records} - set(self._failed)
 
     def _cut_partial_tail(self) -> None:
         if not self.path.exists():
@@ -74,7 +77,7 @@ class ResultsLog:
                 os.fsync(fh.fileno())
 
     def records(self) -> list[dict[str, Any]]:
-        """Finished episode records, first occurrence of each id, in file order."""
+        """Finished episode records, the last of each id, in the order of the first."""
         return read_records(self.path)[0]
 
     def is_done(self, episode_id: str) -> bool:
@@ -84,16 +87,32 @@ class ResultsLog:
     def done_ids(self) -> set[str]:
         return set(self._done)
 
+    @property
+    def retry_ids(self) -> set[str]:
+        """Failed episodes that run again (`retry_failed`) and have not finished yet."""
+        return set(self._failed)
+
     def append(self, record: Mapping[str, Any]) -> bool:
-        """Write one finished episode durably; False (nothing written) if it is already there."""
+        """Write one finished episode durably; False (nothing written) if it is already there.
+
+        The record of a retried episode gets `history`: the earlier attempts, oldest first.
+        """
         key = str(record["episode_id"])
-        line = json.dumps(record, allow_nan=True, separators=(",", ":")) + "\n"
         with self._lock:
             if key in self._done:
                 return False
+            earlier = self._failed.pop(key, None)
+            if earlier is not None:
+                record = {**record, "history": [*earlier.get("history", []), _attempt(earlier)]}
+            line = json.dumps(record, allow_nan=True, separators=(",", ":")) + "\n"
             with open(self.path, "a", encoding="utf-8") as fh:
                 fh.write(line)
                 fh.flush()
                 os.fsync(fh.fileno())
             self._done.add(key)
         return True
+
+
+def _attempt(record: Mapping[str, Any]) -> dict[str, Any]:
+    """What `history` keeps of a failed attempt."""
+    return {k: record[k] for k in ("error", "traceback", "wall_s", "planner") if k in record}

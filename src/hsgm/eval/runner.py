@@ -1,7 +1,12 @@
 """`hsgm eval`: run a dataset's episodes serially, on threads, or over Ray; resumable.
 
+Set-up errors (an unknown planner or segmenter, a missing scenes directory, an
+unreachable VLM server, `--out` naming a file) stop the run before its first episode.
+A run holds RUN_DIR for itself (`run_dir.RunLock`) and records its settings and their
+fingerprint in `run.json`; `resume=True` refuses other settings, naming the fields.
 Every finished episode is appended (flushed, fsynced) to `RUN_DIR/episodes.jsonl`
-as it finishes; `resume=True` skips the episodes already there. Planners that
+as it finishes; `resume=True` skips the episodes already there, and with
+`retry_failed=True` runs the failed ones again. Planners that
 wait on a network run `concurrency` episodes at once per worker (threads), so
 throughput grows with concurrency rather than cores. `workers > 1` or a Ray
 address spreads episodes over Ray worker processes / machines: one process per
@@ -12,7 +17,6 @@ concurrency.
 
 from __future__ import annotations
 
-import json
 import time
 from collections.abc import Callable, Iterable, Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ThreadPoolExecutor, wait
@@ -26,7 +30,16 @@ from hsgm.errors import ConfigError
 from hsgm.eval.episode import EpisodeSettings, run_episode
 from hsgm.eval.records import EpisodeRecord
 from hsgm.eval.results import ResultsLog
+from hsgm.eval.run_dir import (
+    RunLock,
+    check_resume,
+    fingerprint_entry,
+    prepare_run_dir,
+    resolved_settings,
+    write_run_file,
+)
 from hsgm.eval.scenes import SceneCache
+from hsgm.eval.setup import check_settings, preflight
 from hsgm.eval.summary import write_summary
 from hsgm.types import Episode
 
@@ -39,6 +52,7 @@ class RunConfig:
     concurrency: int = 1  # episodes in flight per worker, on its threads (for network-bound planners)
     ray_address: str | None = None  # join this Ray cluster ("auto" or host:port)
     resume: bool = False  # skip episodes already in RUN_DIR/episodes.jsonl
+    retry_failed: bool = False  # with resume: run the episodes that failed again (their errors kept in history)
     limit: int | None = None  # the first N episodes only (after `every`)
     every: int = 1  # every K-th episode of the split (a sample spread over its scenes)
     progress: bool = True  # a progress bar with ETA and running SR
@@ -50,6 +64,8 @@ class RunConfig:
             raise ConfigError(f"--limit must be >= 1, got {self.limit}")
         if self.every < 1:
             raise ConfigError(f"--every must be >= 1, got {self.every}")
+        if self.retry_failed and not self.resume:
+            raise ConfigError("--retry-failed continues a run: pass --resume too")
 
 
 def select_episodes(dataset: Dataset, limit: int | None, every: int = 1) -> tuple[Episode, ...]:
@@ -59,14 +75,32 @@ def select_episodes(dataset: Dataset, limit: int | None, every: int = 1) -> tupl
 
 
 def run_evaluation(dataset_spec: str, settings: EpisodeSettings, run: RunConfig, out: Path) -> dict[str, Any]:
-    """Evaluate and write episodes.jsonl, summary.json and summary.md under `out`; returns the summary."""
+    """Evaluate and write episodes.jsonl, summary.json and summary.md under `out`; returns the summary.
+
+    Raises `HsgmError` before the first episode for a set-up error, a run directory another run
+    holds, or a resume with other settings.
+    """
+    check_settings(settings)
     dataset = load_named(dataset_spec)
     episodes = select_episodes(dataset, run.limit, run.every)
-    log = ResultsLog(out, resume=run.resume)
-    settings = _with_run_dir(settings, out, dataset_spec)
-    _write_run_file(out, dataset_spec, settings, run)
-    todo = [e for e in episodes if not log.is_done(e.episode_id)]
-    with _Progress(len(episodes), len(episodes) - len(todo), run.progress) as progress:
+    preflight(settings)
+    with RunLock(prepare_run_dir(out)):
+        log = ResultsLog(out, resume=run.resume, retry_failed=run.retry_failed)
+        resolved = resolved_settings(dataset_spec, settings)
+        previous = check_resume(out, resolved) if run.resume and log.records() else None
+        settings = _with_run_dir(settings, out, dataset_spec)
+        _write_run_file(out, dataset_spec, settings, run, resolved, previous)
+        todo = [e for e in episodes if not log.is_done(e.episode_id)]
+        _run_all(todo, dataset, settings, run, log, done=len(episodes) - len(todo))
+        wanted = {e.episode_id for e in episodes}
+        records = [r for r in log.records() if str(r["episode_id"]) in wanted]
+        return write_summary(out, records, title=f"hsgm: {settings.planner} on {dataset_spec}")
+
+
+def _run_all(todo: Sequence[Episode], dataset: Dataset, settings: EpisodeSettings, run: RunConfig, log: ResultsLog,
+             done: int) -> None:
+    """Run `todo` here or on Ray, appending each record to `log` as it finishes."""
+    with _Progress(done + len(todo), done, run.progress) as progress:
         def finished(record: EpisodeRecord) -> None:
             if log.append(record):
                 progress.advance(record)
@@ -77,9 +111,6 @@ def run_evaluation(dataset_spec: str, settings: EpisodeSettings, run: RunConfig,
             run_on_ray(todo, dataset, settings, run, finished)
         else:
             run_local(todo, dataset, settings, run.concurrency, finished)
-    wanted = {e.episode_id for e in episodes}
-    records = [r for r in log.records() if str(r["episode_id"]) in wanted]
-    return write_summary(out, records, title=f"hsgm: {settings.planner} on {dataset_spec}")
 
 
 def run_local(episodes: Sequence[Episode], dataset: Dataset, settings: EpisodeSettings, concurrency: int,
@@ -90,7 +121,8 @@ def run_local(episodes: Sequence[Episode], dataset: Dataset, settings: EpisodeSe
         for ep in episodes:
             finished(run_episode(ep, dataset, settings, scenes))
         return
-    with ThreadPoolExecutor(max_workers=concurrency, thread_name_prefix="episode") as pool:
+    pool = ThreadPoolExecutor(max_workers=concurrency, thread_name_prefix="episode")
+    try:
         pending: set[Future[EpisodeRecord]] = set()
         queue = iter(episodes)
         _fill(pool, pending, queue, concurrency, lambda ep: run_episode(ep, dataset, settings, scenes))
@@ -99,6 +131,10 @@ def run_local(episodes: Sequence[Episode], dataset: Dataset, settings: EpisodeSe
             for fut in done:
                 finished(fut.result())
             _fill(pool, pending, queue, concurrency, lambda ep: run_episode(ep, dataset, settings, scenes))
+    except BaseException:  # Ctrl-C, a full disk: do not wait for the episodes in flight
+        pool.shutdown(wait=False, cancel_futures=True)
+        raise
+    pool.shutdown()
 
 
 def _fill(pool: ThreadPoolExecutor, pending: set[Future[EpisodeRecord]], queue: Iterable[Episode], n: int,
@@ -131,13 +167,18 @@ def _jsonable(value: Any) -> Any:
     return repr(value)
 
 
-def _write_run_file(out: Path, dataset_spec: str, settings: EpisodeSettings, run: RunConfig) -> None:
-    """RUN_DIR/run.json: what was run (VLM settings redacted: no key is ever written)."""
+def _write_run_file(out: Path, dataset_spec: str, settings: EpisodeSettings, run: RunConfig,
+                    resolved: dict[str, Any], previous: dict[str, Any] | None) -> None:
+    """RUN_DIR/run.json: what was run and its settings fingerprint (VLM settings redacted: no key
+    is ever written); a resumed run keeps its first start and lists its resumptions."""
+    now = time.strftime("%Y-%m-%dT%H:%M:%S%z")
     data = {"dataset": dataset_spec, "planner": settings.planner, "segmenter": settings.segmenter,
             "scenes_dir": str(settings.scenes_dir) if settings.scenes_dir else None,
             "vlm": _jsonable(settings.vlm.redacted()), "run": _jsonable(run), "env": _jsonable(settings.env),
-            "started": time.strftime("%Y-%m-%dT%H:%M:%S%z")}
-    (out / "run.json").write_text(json.dumps(data, indent=1))
+            "fingerprint": fingerprint_entry(resolved), "started": now}
+    if previous is not None:
+        data |= {"started": previous.get("started", now), "resumed": [*previous.get("resumed", []), now]}
+    write_run_file(out, data)
 
 
 class _Progress:

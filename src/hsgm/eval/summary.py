@@ -2,6 +2,9 @@
 
 Every episode counts: one that raised is recorded with its error and scores as a
 failure (success, SPL, OSR, nDTW, SDTW 0; NE the documented unreachable stand-in).
+nDTW and SDTW stay undefined (NaN; null in `summary.json`) when no episode that ran
+defines them (no reference path, e.g. no `_gt` file): a failed episode does not make
+them 0. `summary.json` is strict JSON: every NaN or infinity is written as null.
 """
 
 from __future__ import annotations
@@ -20,14 +23,31 @@ TABLE_KEYS = ("success", "spl", "ne", "osr", "ndtw", "sdtw")
 LENGTH_BINS = ((0, 29, "0-29"), (30, 39, "30-39"), (40, 10**9, ">=40"))
 FAILED_METRICS = {"success": 0.0, "spl": 0.0, "ne": math.inf, "oracle_ne": math.inf, "osr": 0.0,
                   "ndtw": 0.0, "sdtw": 0.0, "path_length": 0.0, "steps": 0.0, "collisions": 0.0}
+REFERENCE_KEYS = ("ndtw", "sdtw")  # defined only where a reference path is known
+
+
+def failed(record: Mapping[str, Any]) -> bool:
+    """Whether the episode did not run to the end (it has an error or no metrics)."""
+    return bool(record.get("error")) or not record.get("metrics")
 
 
 def episode_row(record: Mapping[str, Any]) -> dict[str, float]:
     """The metric row of one record; an errored episode is a failure with no distance."""
-    if record.get("error") or not record.get("metrics"):
+    if failed(record):
         return dict(FAILED_METRICS)
     return {k: (math.nan if v is None else float(v)) for k, v in record["metrics"].items()
             if isinstance(v, int | float) or v is None}
+
+
+def _rows(records: Sequence[Mapping[str, Any]]) -> list[dict[str, float]]:
+    """Metric rows; a failed episode's nDTW / SDTW are undefined where no episode that ran defines them."""
+    rows = [episode_row(r) for r in records]
+    defined = {k for rec, row in zip(records, rows, strict=True) if not failed(rec)
+               for k in REFERENCE_KEYS if math.isfinite(row.get(k, math.nan))}
+    for rec, row in zip(records, rows, strict=True):
+        if failed(rec):
+            row.update({k: math.nan for k in REFERENCE_KEYS if k not in defined})
+    return rows
 
 
 def _timing_means(records: Sequence[Mapping[str, Any]], keys: Iterable[str]) -> dict[str, float]:
@@ -47,7 +67,7 @@ def _group(records: Sequence[Mapping[str, Any]], rows: Sequence[Mapping[str, flo
 
 def summarize(records: Sequence[Mapping[str, Any]]) -> dict[str, Any]:
     """The summary of a run from its episode records (see `hsgm.eval.runner` for the record)."""
-    rows = [episode_row(r) for r in records]
+    rows = _rows(records)
     agg = aggregate(rows, UNREACHABLE_DISTANCE_M)
     n = len(records)
     decisions = sum(int(r.get("decisions", 0)) for r in records)
@@ -124,6 +144,17 @@ def summary_markdown(summary: Mapping[str, Any], title: str = "hsgm evaluation")
 def write_summary(run_dir: Path, records: Sequence[Mapping[str, Any]], title: str = "hsgm evaluation") -> dict[str, Any]:
     """Write `summary.json` and `summary.md` into `run_dir`; returns the summary."""
     summary = summarize(records)
-    (run_dir / "summary.json").write_text(json.dumps(summary, indent=1, allow_nan=True))
+    (run_dir / "summary.json").write_text(json.dumps(strict_json(summary), indent=1, allow_nan=False))
     (run_dir / "summary.md").write_text(summary_markdown(summary, title))
     return summary
+
+
+def strict_json(value: Any) -> Any:
+    """`value` with every non-finite float (NaN: undefined; infinity) replaced by None."""
+    if isinstance(value, Mapping):
+        return {k: strict_json(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [strict_json(v) for v in value]
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    return value

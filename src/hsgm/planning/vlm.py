@@ -316,6 +316,31 @@ class VLMPlanner:
         return [Subtask(text, (), (start, start + len(text)))]
 
 
+PREFLIGHT_TIMEOUT_S = 5.0  # the preflight request's timeout (capped by VLMSettings.timeout_s)
+
+
+def check_server(settings: VLMSettings, api_key: str | None = None, timeout_s: float = PREFLIGHT_TIMEOUT_S) -> None:
+    """One short request (`GET /models`) before a run: `PlannerError` when the server cannot be
+    reached or refuses the key. Any other answer (even 404: not every server lists models) passes."""
+    openai: Any = require("openai", "vlm", "The VLM planner")
+    key = api_key or os.environ.get(settings.api_key_env) or "EMPTY"
+    client = openai.OpenAI(api_key=key, base_url=settings.base_url, timeout=min(timeout_s, settings.timeout_s),
+                           max_retries=0)
+    url = str(client.base_url).rstrip("/")
+    try:
+        client.models.list()
+    except openai.APIConnectionError as exc:  # refused, DNS, timeout (APITimeoutError is one)
+        raise PlannerError(f"VLM server at {url} is unreachable ({_brief(exc)}): start it, or point "
+                           "--vlm-base-url at it") from exc
+    except (openai.AuthenticationError, openai.PermissionDeniedError) as exc:
+        raise PlannerError(f"VLM server at {url} refused the API key (HTTP {exc.status_code}): set the key in "
+                           f"${settings.api_key_env} (or --vlm-api-key-env NAME)") from exc
+    except openai.APIError as exc:
+        log.info("VLM preflight: %s answered %s; going on", url, _brief(exc))
+    finally:
+        client.close()
+
+
 def _subtasks_from_answer(instruction: str, text: str) -> tuple[list[Subtask], str]:
     """Subtasks whose texts are exact, ordered spans of the instruction; else ([], problem)."""
     data = extract_json(text)
