@@ -209,18 +209,21 @@ class SemanticMap:
         cfg = self.config
         lo, hi = _bounds(keys)
         margin = int(np.ceil(cfg.fallback_max_gap_m / cfg.voxel_size_m))
-        cands = [self._instances[int(i)] for i in self._bounds.near(label, lo, hi, margin)]
-        if not cands:
+        ids = self._bounds.near(label, lo, hi, margin)
+        if not len(ids):
             return []
-        iou = np.array([_iou(keys, c.keys) for c in cands])
-        hits = [cands[k].id for k in np.argsort(-iou) if iou[k] >= cfg.iou_threshold]
+        iou = np.zeros(len(ids))
+        touching = np.flatnonzero(np.isin(ids, self._bounds.near(label, lo, hi, 0)))  # disjoint boxes: IoU 0
+        iou[touching] = [_iou(keys, self._instances[int(ids[k])].keys) for k in touching]
+        hits = [int(ids[k]) for k in np.argsort(-iou) if iou[k] >= cfg.iou_threshold]
         if hits or not cfg.use_overlap_fallback:
             return hits
+        reach = int(np.ceil(cfg.overlap_distance_m / cfg.voxel_size_m)) + 1  # farther boxes: ratio 0
         close = []
-        for c in cands:
-            ratio = _overlap_ratio(keys, c.keys, cfg.voxel_size_m, cfg.overlap_distance_m)
+        for iid in ids[np.isin(ids, self._bounds.near(label, lo, hi, reach))].tolist():
+            ratio = _overlap_ratio(keys, self._instances[iid].keys, cfg.voxel_size_m, cfg.overlap_distance_m)
             if ratio >= cfg.overlap_ratio:
-                close.append((ratio, c.id))
+                close.append((ratio, iid))
         return [cid for _, cid in sorted(close, reverse=True)]
 
     def _frozen(self, inst: _Instance) -> SemanticInstance:
