@@ -97,13 +97,15 @@ def generate(
     floors: Annotated[int, typer.Option(min=1, max=2, help="1 or 2 floors")] = 1,
     out: Annotated[Path, typer.Option(help="output directory")] = Path("runs/scenes"),
     navmesh: Annotated[bool, typer.Option(help="tint the navigable area on the top-down PNG")] = True,
+    style: Annotated[str, typer.Option(help="house family: spine (a corridor with rooms off it) or open "
+                                            "(an open-plan great room, wings, patio)")] = "spine",
 ) -> None:
     """Generate a procedural house: .glb + semantic sidecar + a labelled top-down PNG."""
     from hsgm.scenes.house import generate_house
     from hsgm.scenes.io import save_scene
     from hsgm.scenes.topdown import render_topdown
 
-    scene = generate_house(seed, floors=floors)
+    scene = generate_house(seed, floors=floors, style=style)
     glb = save_scene(scene, out / f"{scene.name}.glb")
     nav = None
     if navmesh:

@@ -17,10 +17,14 @@ STRUCTURE: frozenset[str] = frozenset(
     {"wall", "floor", "ceiling", "door", "stairs", "window", "column", "beam", "railing", "void"}
 )
 
+# The first ten are the spine style's; the rest come with the open style (and stay last, so
+# an index into the first ten keeps its meaning). Patio and balcony are outdoors.
 ROOM_TYPES: tuple[str, ...] = (
     "bedroom", "bathroom", "kitchen", "living room", "dining room", "hallway", "office",
     "laundry room", "closet", "landing",
+    "gym", "game room", "library", "pantry", "patio", "balcony", "entryway",
 )
+OUTDOOR_ROOM_TYPES: frozenset[str] = frozenset({"patio", "balcony"})
 
 # Colour names an instruction can use, with a representative sRGB value.
 COLOR_NAMES: dict[str, tuple[int, int, int]] = {

@@ -21,7 +21,9 @@ ROOM_FILL: dict[str, tuple[int, int, int]] = {
     "bedroom": (200, 220, 250), "bathroom": (190, 240, 240), "kitchen": (255, 225, 180),
     "living room": (215, 245, 200), "dining room": (250, 240, 190), "hallway": (230, 230, 230),
     "landing": (230, 230, 230), "office": (235, 215, 245), "laundry room": (215, 235, 225),
-    "closet": (240, 225, 215),
+    "closet": (240, 225, 215), "gym": (250, 205, 205), "game room": (225, 205, 250),
+    "library": (245, 225, 200), "pantry": (245, 235, 200), "patio": (215, 215, 195),
+    "balcony": (215, 215, 195), "entryway": (220, 225, 235),
 }
 WALL_RGB = (45, 45, 50)
 DOOR_RGB = (230, 110, 20)

@@ -10,6 +10,7 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
+from hsgm.errors import ConfigError
 from hsgm.scenes.builder import SceneBuilder
 from hsgm.scenes.house.config import HouseConfig
 from hsgm.scenes.house.furniture import FRONT, MARGIN, RoomSpace
@@ -41,9 +42,18 @@ class GeneratedHouse:
     transform: PlanTransform
 
 
-def generate_house(seed: int, floors: int = 1, config: HouseConfig | None = None) -> Scene:
-    """A furnished house of `floors` storeys (1 or 2) from `seed`; internal frame, metres."""
-    return build_house(seed, floors, config).scene
+STYLES = ("spine", "open")  # "spine": a corridor with rooms off it; "open": an open-plan great room
+
+
+def generate_house(seed: int, floors: int = 1, config: HouseConfig | None = None, style: str = "spine") -> Scene:
+    """A furnished house of `floors` storeys (1 or 2) from `seed`, of `style` (see STYLES); internal frame, metres."""
+    if style == "spine":
+        return build_house(seed, floors, config).scene
+    if style == "open":
+        from hsgm.scenes.house_open import build_open_house
+
+        return build_open_house(seed, floors, config).scene
+    raise ConfigError(f"generate_house: unknown style '{style}'; use one of {', '.join(STYLES)}")
 
 
 def build_house(seed: int, floors: int = 1, config: HouseConfig | None = None) -> GeneratedHouse:
@@ -225,4 +235,4 @@ def _probe_in(strip: Rect, side: str) -> Rect:
     return Rect(strip.x1 - b, strip.y0 + 0.3, strip.x1 - a, strip.y1 - 0.3)
 
 
-__all__ = ["STAIR_APPROACH", "STAIR_LANDING", "GeneratedHouse", "HouseConfig", "build_house", "generate_house"]
+__all__ = ["STAIR_APPROACH", "STAIR_LANDING", "STYLES", "GeneratedHouse", "HouseConfig", "build_house", "generate_house"]

@@ -86,13 +86,18 @@ class Segment:
 
 @dataclass(frozen=True)
 class Opening:
-    """A clear opening [lo, hi] along a wall segment; kind "door" (framed) or "open"."""
+    """A clear opening [lo, hi] along a wall segment; kind "door" (framed) or "open".
+
+    Height and sill are above the floor (m): the wall is cut from `sill` to `height`,
+    so a low wall is an opening with a sill (the open style's half-height walls).
+    """
 
     segment: Segment
     lo: float
     hi: float
     height: float
     kind: str
+    sill: float = 0.0
 
     @property
     def width(self) -> float:

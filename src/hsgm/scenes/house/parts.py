@@ -114,9 +114,11 @@ class Canvas:
     builder: SceneBuilder
     transform: PlanTransform
     parts: list[Part] = field(default_factory=list)
+    named: bool = False  # keep the fine-grained names pieces give (the spine style drops them)
 
-    def instance(self, category: str, room: int | None, color: str, texture: str = "plain") -> int:
-        return self.builder.new_instance(category, room, color, texture)
+    def instance(self, category: str, room: int | None, color: str, texture: str = "plain",
+                 name: str | None = None) -> int:
+        return self.builder.new_instance(category, room, color, texture, name if self.named else None)
 
     def box(self, iid: int, lo: Sequence[float], hi: Sequence[float], role: str = "furniture",
             color: Sequence[int] | str | None = None) -> None:

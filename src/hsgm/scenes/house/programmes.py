@@ -52,7 +52,7 @@ def bedroom(f: Furnisher) -> None:
         w = float(f.rng.uniform(1.0, 1.8))
         frame = f.on_wall(w, 0.6, 2.0)
         if frame is not None:
-            pc.cabinet(f.kit(frame), w, 0.6, 2.0, doors=2 if w < 1.4 else 3)
+            pc.cabinet(f.kit(frame), w, 0.6, 2.0, doors=2 if w < 1.4 else 3, name="wardrobe")
     if f.maybe(0.6):
         w = float(f.rng.uniform(0.8, 1.2))
         frame = f.on_wall(w, 0.5, 0.9)
@@ -76,8 +76,8 @@ def _desk(f: Furnisher) -> None:
     frame = f.on_wall(w, 1.1, 0.92)
     if frame is not None:
         k = f.kit(frame)
-        pc.table(k, 0.0, 0.0, w, 0.6, 0.74)
-        pc.chair(k, w / 2, 0.85, "+v", colors=("black", "gray", "white", "brown"))
+        pc.table(k, 0.0, 0.0, w, 0.6, 0.74, name="desk")
+        pc.chair(k, w / 2, 0.85, "+v", colors=("black", "gray", "white", "brown"), name="office chair")
         if f.maybe(0.7):
             pc.monitor(f.kit_at(frame, 0.74), w / 2)
 
@@ -91,7 +91,7 @@ def living_room(f: Furnisher, needs: set[str]) -> None:
         sw = fit[1]
         pc.sofa(k, sw, 0.9)
         tw = float(f.rng.uniform(0.9, 1.2))
-        pc.table(k, (sw - tw) / 2, 1.3, (sw + tw) / 2, 1.85, 0.42)
+        pc.table(k, (sw - tw) / 2, 1.3, (sw + tw) / 2, 1.85, 0.42, name="coffee table")
     else:  # no room for a coffee table: a sofa alone
         fit = f.first_fit([sw, 1.6, 1.4], 0.9, 0.85)
         if fit is not None:
@@ -111,7 +111,7 @@ def living_room(f: Furnisher, needs: set[str]) -> None:
     if f.maybe(0.85):
         frame = f.on_wall(0.85, 0.85, 0.85)
         if frame is not None:
-            pc.sofa(f.kit(frame), 0.85, 0.85, category="chair")
+            pc.sofa(f.kit(frame), 0.85, 0.85, category="chair", name="armchair")
     if f.maybe(0.7):
         w = float(f.rng.uniform(0.8, 1.2))
         frame = f.on_wall(w, 0.35, 1.8)
@@ -137,7 +137,7 @@ def _dining_set(f: Furnisher, w: float, d: float, margin: float = 0.6) -> bool:
         return False
     k = f.kit(frame)
     u0 = 0.55 if ends else 0.0
-    pc.table(k, u0, 0.55, u0 + w, 0.55 + d, 0.75)
+    pc.table(k, u0, 0.55, u0 + w, 0.55 + d, 0.75, name="dining table")
     for i in range(per_side):
         cu = u0 + w * (i + 0.5) / per_side
         pc.chair(k, cu, 0.27, "-v")
@@ -164,7 +164,7 @@ def dining_room(f: Furnisher) -> None:
         w = float(f.rng.uniform(1.2, 1.6))
         frame = f.on_wall(w, 0.45, 0.85)
         if frame is not None:
-            pc.cabinet(f.kit(frame), w, 0.45, 0.85, doors=3)
+            pc.cabinet(f.kit(frame), w, 0.45, 0.85, doors=3, name="sideboard")
     if f.maybe(0.6):
         _plant(f, 0.5)
     _pictures(f, int(f.rng.integers(1, 3)))
@@ -233,7 +233,7 @@ def bathroom(f: Furnisher) -> None:
     if frame is not None:
         k = f.kit(frame)
         if vanity:
-            pc.cabinet(k, sw, 0.5, 0.8, doors=2, colors=("white", "brown", "gray"))
+            pc.cabinet(k, sw, 0.5, 0.8, doors=2, colors=("white", "brown", "gray"), name="bathroom vanity")
             pc.basin(k, 0.1, 0.05, 0.6, 0.4, 0.8, "sink", ("white",))
         else:
             pc.pedestal_sink(k, sw)
@@ -258,7 +258,7 @@ def office(f: Furnisher) -> None:
     if f.maybe(0.6):
         frame = f.on_wall(0.5, 0.6, 0.75)
         if frame is not None:
-            pc.cabinet(f.kit(frame), 0.5, 0.6, 0.75, doors=1, colors=("gray", "white", "black"))
+            pc.cabinet(f.kit(frame), 0.5, 0.6, 0.75, doors=1, colors=("gray", "white", "black"), name="filing cabinet")
     if f.maybe(0.6):
         _plant(f, 0.45)
     _pictures(f, int(f.rng.integers(1, 3)))
@@ -269,19 +269,19 @@ def laundry_room(f: Furnisher) -> None:
     if frame is not None:
         k = f.kit(frame)
         pc.washer(k, 0.0)
-        pc.washer(k, 0.65)
+        pc.washer(k, 0.65, name="dryer")
         f.space.mounts.append((frame.rect(0, 0, 1.25, 0.3), 1.5, 1.53))
         pc.wall_shelf(k, 1.25, 1.5)
     if f.maybe(0.7):
         frame = f.on_wall(0.8, 0.5, 0.95)
         if frame is not None:
             k = f.kit(frame)
-            pc.cabinet(k, 0.8, 0.5, 0.8, doors=2, colors=("white", "gray"))
+            pc.cabinet(k, 0.8, 0.5, 0.8, doors=2, colors=("white", "gray"), name="utility cabinet")
             pc.basin(k, 0.1, 0.05, 0.6, 0.4, 0.8, "sink", ("white", "silver"))
     if f.maybe(0.6):
         frame = f.on_wall(0.9, 0.4, 1.8)
         if frame is not None:
-            pc.shelving(f.kit(frame), 0.9, 0.4, 1.8)
+            pc.shelving(f.kit(frame), 0.9, 0.4, 1.8, name="shelf")
 
 
 def closet(f: Furnisher) -> None:
@@ -293,7 +293,7 @@ def closet(f: Furnisher) -> None:
     if f.maybe(0.8):
         frame = f.on_wall(0.8, 0.4, 1.9, front=0.5)
         if frame is not None:
-            pc.shelving(f.kit(frame), 0.8, 0.4, 1.9, shelves=5)
+            pc.shelving(f.kit(frame), 0.8, 0.4, 1.9, shelves=5, name="closet shelves")
     if f.maybe(0.4):
         frame = f.on_wall(0.8, 0.5, 0.9, front=0.5)
         if frame is not None:
@@ -306,7 +306,7 @@ def hallway(f: Furnisher) -> None:
         w = float(f.rng.uniform(0.8, 1.1))
         frame = f.on_wall(w, 0.3, 0.8)
         if frame is not None:
-            pc.table(f.kit(frame), 0.0, 0.0, w, 0.3, 0.8)
+            pc.table(f.kit(frame), 0.0, 0.0, w, 0.3, 0.8, name="console table")
     if min(r.w, r.h) >= 1.3 and f.maybe(0.6):
         _plant(f, 0.35)
     if f.maybe(0.3):

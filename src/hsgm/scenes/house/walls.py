@@ -7,6 +7,7 @@ exterior walls add an outer leaf around the footprint.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -98,15 +99,17 @@ def _wall_leaves(canvas: Canvas, cfg: HouseConfig, seg: Segment, openings: list[
                  wall_iids: list[int]) -> None:
     half = cfg.wall_thickness / 2
     top = z0 + cfg.ceiling_height
-    cuts = sorted((o.lo, o.hi, o.height) for o in openings)
+    cuts = sorted((o.lo, o.hi, o.height, o.sill) for o in openings)
     for room, (p, q) in ((seg.low, (seg.line - half, seg.line)), (seg.high, (seg.line, seg.line + half))):
         if room < 0:
             continue
         iid = wall_iids[room]
         x = seg.a
-        for lo, hi, h in cuts:
+        for lo, hi, h, sill in cuts:
             if lo - x > EPS:
                 canvas.box(iid, *_along(seg, x, lo, p, q, z0, top), "structure")
+            if sill > EPS:
+                canvas.box(iid, *_along(seg, lo, hi, p, q, z0, z0 + sill), "structure")
             if top - (z0 + h) > EPS:
                 canvas.box(iid, *_along(seg, lo, hi, p, q, z0 + h, top), "structure")
             x = hi
@@ -114,8 +117,13 @@ def _wall_leaves(canvas: Canvas, cfg: HouseConfig, seg: Segment, openings: list[
             canvas.box(iid, *_along(seg, x, seg.b, p, q, z0, top), "structure")
 
 
-def _exterior_leaf(canvas: Canvas, cfg: HouseConfig, iid: int, cells: list[Rect], storey: Storey) -> None:
-    """Outer leaf along the footprint outline, lengthened at convex corners to close them."""
+def _exterior_leaf(canvas: Canvas, cfg: HouseConfig, iid: int, cells: list[Rect], storey: Storey,
+                   gaps: Sequence[tuple[Rect, float]] = ()) -> None:
+    """Outer leaf along the footprint outline, lengthened at convex corners to close them.
+
+    `gaps` are (plan rectangle, head height above the floor) cut through the leaf from the
+    slab's underside to the head (an outside door; the outdoor slab runs on under it).
+    """
     poly = rect_union_outline(cells)
     t = cfg.exterior_leaf
     n = len(poly)
@@ -131,7 +139,23 @@ def _exterior_leaf(canvas: Canvas, cfg: HouseConfig, iid: int, cells: list[Rect]
         b = q + d * (t if convex[(i + 1) % n] else 0.0)
         c = np.stack([a, b, a + out * t, b + out * t])
         lo, hi = c.min(axis=0), c.max(axis=0)
-        canvas.box(iid, (lo[0], lo[1], z_lo), (hi[0], hi[1], z_hi), "structure")
+        _leaf_box(canvas, iid, Rect(lo[0], lo[1], hi[0], hi[1]), z_lo, z_hi, storey.z0, gaps)
+
+
+def _leaf_box(canvas: Canvas, iid: int, r: Rect, z_lo: float, z_hi: float, z0: float,
+              gaps: Sequence[tuple[Rect, float]]) -> None:
+    """One leaf box, less the door gaps that cross it (a head piece stays above each gap)."""
+    cut = [(g, h) for g, h in gaps if r.overlaps(g)]
+    if not cut:
+        canvas.box(iid, (r.x0, r.y0, z_lo), (r.x1, r.y1, z_hi), "structure")
+        return
+    head = min(z0 + h for _, h in cut)
+    pieces = [r]
+    for g, _ in cut:
+        pieces = [p for q in pieces for p in q.minus(g)]
+    for p in pieces:
+        canvas.box(iid, (p.x0, p.y0, z_lo), (p.x1, p.y1, head), "structure")
+    canvas.box(iid, (r.x0, r.y0, head), (r.x1, r.y1, z_hi), "structure")
 
 
 def _door_frame(canvas: Canvas, cfg: HouseConfig, o: Opening, z0: float, room_id: int,
