@@ -150,11 +150,25 @@ def test_non_english_is_refused_clearly(make_ctx: Ctx) -> None:
         HeuristicPlanner().decide(ctx)
 
 
-def test_decision_carries_its_reasoning_and_latency(make_ctx: Ctx) -> None:
-    d = HeuristicPlanner().decide(
-        make_ctx("walk past the sofa", points=[(2, 0)], objects=[instance(1, "sofa", (3, 0))])
-    )
-    assert "sofa" in d.thought and d.latency_s >= 0.0 and not d.fallback
+class _Clock:
+    """A `time` stand-in whose `perf_counter` advances 0.125 s per reading (exact in binary)."""
+
+    def __init__(self) -> None:
+        self.readings: list[float] = []
+
+    def perf_counter(self) -> float:
+        self.readings.append(100.0 + 0.125 * (len(self.readings) + 1))
+        return self.readings[-1]
+
+
+def test_decision_carries_its_reasoning_and_latency(make_ctx: Ctx, monkeypatch: pytest.MonkeyPatch) -> None:
+    ctx = make_ctx("walk past the sofa", points=[(2, 0)], objects=[instance(1, "sofa", (3, 0))])
+    clock = _Clock()
+    monkeypatch.setattr("hsgm.planning.heuristic.time", clock)
+    d = HeuristicPlanner().decide(ctx)
+    assert "sofa" in d.thought and not d.fallback
+    # the latency is the clock's time from the first reading in decide() to the last
+    assert len(clock.readings) >= 2 and d.latency_s == clock.readings[-1] - clock.readings[0] > 0.0
 
 
 def test_vague_directive_ends_when_the_next_target_is_in_sight(make_ctx: Ctx) -> None:

@@ -7,7 +7,6 @@ import io
 import json
 import logging
 import threading
-import time
 from pathlib import Path
 from typing import Any
 
@@ -159,7 +158,7 @@ def test_corrupted_cache_entry_is_ignored_with_a_warning(tmp_path: Path) -> None
 
 def test_api_key_appears_in_no_output_file(tmp_path: Path, caplog: pytest.LogCaptureFixture) -> None:
     caplog.set_level(logging.DEBUG)
-    script = [
+    script: list[MockReply | str] = [
         MockReply(status=429),
         "garbage",
         answer("2"),
@@ -233,17 +232,34 @@ def test_vlm_decomposition_falls_back_to_the_rules() -> None:
 
 
 def test_server_serves_concurrent_requests_in_parallel() -> None:
-    with MockVLMServer(responder=lambda body: answer("1"), latency_s=0.3) as srv:
+    """Six decisions are inside the server at once: each reply waits at a barrier only all six can pass.
+
+    A server answering one request at a time would hold the first at the barrier until its
+    timeout broke it, and every reply would record `False`.
+    """
+    n = 6
+    barrier = threading.Barrier(n, timeout=30.0)
+    passed: list[bool] = []
+
+    def responder(body: dict[str, Any]) -> str:
+        try:
+            barrier.wait()
+            passed.append(True)
+        except threading.BrokenBarrierError:
+            passed.append(False)
+        return answer("1")
+
+    decisions = []
+    with MockVLMServer(responder=responder) as srv:
         p = planner(srv)
-        t0 = time.perf_counter()
-        threads = [threading.Thread(target=p.decide, args=(context(),)) for _ in range(6)]
+        threads = [threading.Thread(target=lambda: decisions.append(p.decide(context()))) for _ in range(n)]
         for t in threads:
             t.start()
         for t in threads:
             t.join()
-        elapsed = time.perf_counter() - t0
-        assert len(srv.completions()) == 6
-    assert elapsed < 1.2  # six 0.3 s replies one after another would take 1.8 s
+        assert len(srv.completions()) == n
+    assert passed == [True] * n
+    assert len(decisions) == n and all(d.action == WP(1) and not d.fallback for d in decisions)
 
 
 def test_models_endpoint() -> None:
