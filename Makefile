@@ -5,7 +5,7 @@ PYTHON ?= python3
 PY := $(VENV)/bin/python
 PIP := $(VENV)/bin/pip
 SOURCES := pyproject.toml setup.py $(wildcard src/hsgm/sim/*.cpp)
-APT_PACKAGES := librecast-dev libusb-1.0-0 g++
+APT_PACKAGES := librecast-dev libembree-dev libusb-1.0-0 g++
 TEST_APT_PACKAGES := chromium  # the report test opens pages in headless Chromium
 
 .PHONY: demo test test-yolo lint system-deps test-system-deps install dev yolo clean

@@ -1,7 +1,7 @@
 // Per-pixel work of the ray-cast renderer, in one pass: building rays from cached
 // base-frame directions, and turning Embree hits into RGB, z-depth and instance ids
-// (packed per-face colour, procedural texture factor, depth clip). Single-threaded;
-// Embree already uses every core for the casting itself.
+// (packed per-face colour, procedural texture factor, depth clip) for the Open3D path
+// of the renderer; the Embree path (_embree.cpp) traces and shades in one pass.
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
@@ -12,31 +12,14 @@
 #include <thread>
 #include <vector>
 
+#include "_shading.h"
+
 namespace py = pybind11;
 using f32 = py::array_t<float, py::array::c_style | py::array::forcecast>;
 
 namespace {
 
-enum Texture : uint8_t { PLAIN = 0, WOOD = 1, TILES = 2, FABRIC = 3, CARPET = 4, STONE = 5 };
-
-inline float fract(float x) { return x - std::floor(x); }
-
-// Integer hash of a lattice cell -> [0, 1). Mirrors `_hash_noise` in renderer.py.
-inline float hash_noise(float a, float b, float c) {
-  uint32_t h = static_cast<uint32_t>(static_cast<int32_t>(a)) * 73856093u ^
-               static_cast<uint32_t>(static_cast<int32_t>(b)) * 19349663u ^
-               static_cast<uint32_t>(static_cast<int32_t>(c)) * 83492791u;
-  h ^= h >> 13;
-  h *= 0x5bd1e995u;
-  h ^= h >> 15;
-  return static_cast<float>(h & 0xFFFFu) / 65536.0f;
-}
-
-// A cheap periodic wave in [-1, 1] (a parabolic sine), period 2 pi. Mirrors `_wave`.
-inline float wave(float x) {
-  float u = fract(x * 0.15915494f) * 2.0f - 1.0f;  // [-1, 1)
-  return 4.0f * u * (1.0f - std::fabs(u));
-}
+using namespace hsgm_shading;
 
 // Runs body(begin, end) over [0, n) on up to hardware_concurrency threads.
 template <typename F>
@@ -53,36 +36,6 @@ void parallel_for(py::ssize_t n, F body) {
     if (b < e) pool.emplace_back(body, b, e);
   }
   for (auto& t : pool) t.join();
-}
-
-// Brightness factor of a procedural texture at world point (x, y, z); mirrors the
-// numpy reference `hsgm.sim.renderer._texture_factor`.
-inline float texture_factor(uint8_t tex, float x, float y, float z) {
-  switch (tex) {
-    case WOOD: {
-      float plank = std::floor(y / 0.14f + 0.37f * std::floor(z / 0.14f));
-      float seam = std::fabs(fract(y / 0.14f) - 0.5f);
-      if (seam > 0.46f) return 0.75f;
-      return 0.93f + 0.05f * wave(22.0f * x + 7.0f * plank) +
-             0.06f * (hash_noise(plank, plank, plank) - 0.5f);
-    }
-    case TILES: {
-      float a = std::fabs(fract(x / 0.4f) - 0.5f), b = std::fabs(fract(y / 0.4f) - 0.5f),
-            c = std::fabs(fract(z / 0.4f) - 0.5f);
-      // second largest of the three distances from the tile centre
-      float hi = std::fmax(a, std::fmax(b, c)), lo = std::fmin(a, std::fmin(b, c));
-      float mid = a + b + c - hi - lo;
-      return mid > 0.46f ? 0.72f : 1.0f;
-    }
-    case FABRIC:
-    case CARPET:
-    case STONE: {
-      float s = tex == STONE ? 6.0f : 25.0f;
-      return 0.9f + 0.18f * hash_noise(std::floor(x * s), std::floor(y * s), std::floor(z * s));
-    }
-    default:
-      return 1.0f;
-  }
 }
 
 // rays_out[i] = [origin, R_z(yaw) * base[i]] for one camera's rows.
@@ -152,10 +105,7 @@ void shade(py::array_t<float, py::array::c_style> rays, py::array_t<float, py::a
           factor = texture_factor(tx, r(i, 0) + r(i, 3) * d, r(i, 1) + r(i, 4) * d, r(i, 2) + r(i, 5) * d);
       }
     }
-    for (int k = 0; k < 3; ++k) {
-      float v = static_cast<float>((packed >> (8 * k)) & 0xFFu) * factor;
-      rgb(i, k) = static_cast<uint8_t>(v > 255.0f ? 255.0f : v);
-    }
+    write_rgb(packed, factor, rgb.mutable_data(i, 0));
   }
   });
 }

@@ -1,24 +1,48 @@
-"""RGB, depth and instance ids by Embree ray casting (Open3D `RaycastingScene`).
+"""RGB, depth and instance ids by Embree ray casting.
 
-One Open3D geometry per scene instance, so a hit's geometry id maps to the
-instance id by lookup. All views of a step are cast in one batch; colour,
-shading, texture and ids come from per-face tables (no per-pixel Python).
-Depth is z-depth in metres (0 = no hit or beyond the camera's max depth).
+Two backends, chosen by `Renderer(backend=...)`:
+
+- `embree` (default): our own binding of Embree 3 (`_embree.cpp`, Debian's libembree-dev).
+  One BVH per scene, built once per process and shared by every renderer of that scene
+  (`SceneBVHCache`); all views of a step are traced and shaded in one C++ pass, in tiles over
+  `n_threads` threads with the GIL released, so renderers in several Python threads overlap.
+- `open3d`: Open3D's `RaycastingScene` (which holds the GIL while casting and builds a BVH per
+  renderer), kept as a fallback and as the reference the Embree path is tested against.
+
+Both cast the same rays (cached base-frame directions rotated by the pose's yaw, scaled so
+t_hit = z-depth) and shade hits with the same C++ kernel (`_shading.h`): colour, shading,
+texture and ids come from per-face tables (no per-pixel Python). Depth is z-depth in metres
+(0 = no hit or beyond the camera's max depth); instance -1 = nothing hit. The two backends'
+images agree exactly except at a few pixels where a ray grazes a triangle edge (tested).
 """
 
 from __future__ import annotations
 
+import os
+import threading
+import weakref
+from collections import OrderedDict
+from concurrent.futures import Future
 from dataclasses import dataclass
+from types import ModuleType
+from typing import TYPE_CHECKING, Any, Literal
 
 import numpy as np
 import numpy.typing as npt
 
-from hsgm.errors import SimulatorError
+from hsgm.errors import ConfigError, SimulatorError
 from hsgm.geometry.camera import T_world_camera, pixel_rays_optical
 from hsgm.scenes.model import TEXTURES, Scene
 from hsgm.sim import _raster  # type: ignore[attr-defined]
 from hsgm.sim.rig import CameraRig
 from hsgm.types import CameraSpec, FloatArray, Pose, View
+
+if TYPE_CHECKING:
+    from hsgm.sim import _embree
+
+Backend = Literal["embree", "open3d"]
+BACKENDS: tuple[Backend, ...] = ("embree", "open3d")
+BuildQuality = Literal["low", "medium", "high"]
 
 _LIGHT = np.array([0.35, 0.25, 0.9]) / np.linalg.norm([0.35, 0.25, 0.9])
 _INVALID = np.iinfo(np.uint32).max
@@ -32,60 +56,220 @@ def limit_blas_threads() -> None:
     threadpool_limits(limits=1, user_api="blas")
 
 
+def usable_cores() -> int:
+    """CPU cores this process may run on (its affinity mask)."""
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:  # not on Linux
+        return os.cpu_count() or 1
+
+
+def _embree_module() -> ModuleType:
+    try:
+        from hsgm.sim import _embree
+    except ImportError as exc:
+        raise SimulatorError(
+            f"the Embree renderer's extension hsgm.sim._embree cannot be loaded ({exc}): install Embree 3 "
+            "(`sudo apt-get install libembree-dev`, `make` does it) and rebuild hsgm (`pip install -e .`), "
+            "or render with Renderer(backend='open3d')"
+        ) from exc
+    return _embree
+
+
 @dataclass(frozen=True)
 class _FaceTables:
+    """Per-face shading tables; faces in the order of a stable sort by instance id."""
+
+    order: npt.NDArray[np.int64]  # sorted face k is scene face order[k]
     packed_rgba: npt.NDArray[np.uint32]  # F, sRGB x directional shading, packed as RGBA bytes
     texture: npt.NDArray[np.uint8]  # F, index into TEXTURES (per face, from its instance)
-    instance: npt.NDArray[np.int32]  # per geometry id -> instance id
-    offsets: npt.NDArray[np.int64]  # per geometry id -> first face in the sorted face order
+    face_instance: npt.NDArray[np.int32]  # F, instance id of each sorted face
+    instance: npt.NDArray[np.int32]  # per Open3D geometry id (one per instance) -> instance id
+    offsets: npt.NDArray[np.int64]  # per Open3D geometry id -> first face in the sorted face order
+
+
+def _face_tables(scene: Scene) -> _FaceTables:
+    order = np.argsort(scene.face_instance, kind="stable")
+    inst_sorted = scene.face_instance[order]
+    ids, starts = np.unique(inst_sorted, return_index=True)
+    tri_v = scene.vertices[scene.faces[order]].astype(np.float64)
+    normals = np.cross(tri_v[:, 1] - tri_v[:, 0], tri_v[:, 2] - tri_v[:, 0])
+    normals /= np.maximum(np.linalg.norm(normals, axis=1, keepdims=True), 1e-12)
+    shade = 0.55 + 0.45 * np.abs(normals @ _LIGHT)
+    rgb = scene.face_colors[order].astype(np.float64) * shade[:, None]
+    tex_index = {name: k for k, name in enumerate(TEXTURES)}
+    inst_tex = {iid: tex_index.get(inst.texture, 0) for iid, inst in scene.instances.items()}
+    lut = np.zeros(int(inst_sorted.max()) + 1 if len(inst_sorted) else 1, dtype=np.uint8)
+    for iid, t in inst_tex.items():
+        if 0 <= iid < len(lut):
+            lut[iid] = t
+    rgba = np.concatenate([np.clip(rgb, 0, 255).astype(np.uint8), np.full((len(rgb), 1), 255, np.uint8)], axis=1)
+    return _FaceTables(
+        order=order.astype(np.int64),
+        packed_rgba=np.ascontiguousarray(rgba).view(np.uint32).reshape(-1),
+        texture=lut[inst_sorted],
+        face_instance=np.ascontiguousarray(inst_sorted, dtype=np.int32),
+        instance=ids.astype(np.int32),
+        offsets=starts.astype(np.int64),
+    )
+
+
+@dataclass(frozen=True)
+class SceneGeometry:
+    """What every Embree renderer of one scene shares: its BVH and per-face tables (immutable)."""
+
+    key: str  # Scene.content_hash()
+    bvh: _embree.Bvh  # over the faces in `tables.order`
+    tables: _FaceTables
+    build_ms: float  # Embree's BVH build alone (rtcCommitScene)
+
+
+def build_scene_geometry(scene: Scene, quality: BuildQuality = "medium", key: str | None = None) -> SceneGeometry:
+    """A fresh BVH and face tables for `scene` (normally through a `SceneBVHCache`)."""
+    tables = _face_tables(scene)
+    vertices = np.ascontiguousarray(scene.vertices, dtype=np.float32)
+    faces = np.ascontiguousarray(scene.faces[tables.order], dtype=np.uint32).reshape(-1, 3)
+    bvh = _embree_module().Bvh(vertices, faces, quality)
+    return SceneGeometry(key or scene.content_hash(), bvh, tables, float(bvh.build_ms))
+
+
+class SceneBVHCache:
+    """BVHs of the `capacity` most recently used scenes, keyed by `Scene.content_hash()`; thread-safe.
+
+    Two renderers of one scene (equal content, even from different `Scene` objects) share one
+    BVH; when several threads ask for a scene at once, one builds it and the others wait for it.
+    A scene object's hash is computed once (remembered by object identity while it lives).
+    """
+
+    def __init__(self, capacity: int = 4, quality: BuildQuality = "medium") -> None:
+        if capacity < 1:
+            raise ConfigError(f"SceneBVHCache capacity must be >= 1, got {capacity}")
+        if quality not in ("low", "medium", "high"):
+            raise ConfigError(f"SceneBVHCache quality must be low, medium or high, got {quality!r}")
+        self.capacity = capacity
+        self.quality: BuildQuality = quality
+        self.builds = 0  # BVHs built so far (a hit builds none)
+        self._items: OrderedDict[str, SceneGeometry] = OrderedDict()
+        self._pending: dict[str, Future[SceneGeometry]] = {}
+        self._keys: dict[int, tuple[weakref.ref[Scene], str]] = {}
+        self._lock = threading.Lock()
+
+    def __len__(self) -> int:
+        with self._lock:
+            return len(self._items)
+
+    def key(self, scene: Scene) -> str:
+        """The scene's content hash (remembered for this object)."""
+        with self._lock:
+            known = self._keys.get(id(scene))
+            if known is not None and known[0]() is scene:
+                return known[1]
+        key = scene.content_hash()
+        with self._lock:
+            self._keys = {i: e for i, e in self._keys.items() if e[0]() is not None}  # forget dead scenes
+            self._keys[id(scene)] = (weakref.ref(scene), key)
+        return key
+
+    def get(self, scene: Scene) -> SceneGeometry:
+        """The scene's shared geometry, built on first use."""
+        key = self.key(scene)
+        with self._lock:
+            hit = self._items.get(key)
+            if hit is not None:
+                self._items.move_to_end(key)
+                return hit
+            pending = self._pending.get(key)
+            building = pending is None
+            if pending is None:
+                pending = self._pending[key] = Future()
+        if not building:
+            return pending.result()
+        try:
+            geometry = build_scene_geometry(scene, self.quality, key)
+        except BaseException as exc:
+            with self._lock:
+                del self._pending[key]
+            pending.set_exception(exc)
+            raise
+        with self._lock:
+            self._items[key] = geometry
+            while len(self._items) > self.capacity:
+                self._items.popitem(last=False)
+            del self._pending[key]
+            self.builds += 1
+        pending.set_result(geometry)
+        return geometry
+
+    def clear(self) -> None:
+        with self._lock:
+            self._items.clear()
+
+
+def _build_open3d(scene: Scene, tables: _FaceTables, n_threads: int) -> Any:
+    """Open3D's raycasting scene: one geometry per instance (geometry id -> instance by lookup)."""
+    import open3d as o3d
+
+    raycaster = o3d.t.geometry.RaycastingScene(nthreads=n_threads)
+    faces_sorted = scene.faces[tables.order]
+    ends = np.append(tables.offsets[1:], len(faces_sorted))
+    vertices = o3d.core.Tensor.from_numpy(np.ascontiguousarray(scene.vertices, dtype=np.float32))
+    for s, e in zip(tables.offsets, ends, strict=True):
+        tri = o3d.core.Tensor.from_numpy(np.ascontiguousarray(faces_sorted[s:e], dtype=np.uint32))
+        raycaster.add_triangles(vertices, tri)
+    return raycaster
+
+
+# The process's BVH cache, used by renderers not given one. Renderers are made per episode by
+# code that knows nothing of BVHs (NavEnv, the evaluator's episode loop); this one documented
+# object is how the episodes of a scene share its BVH. Pass `bvh_cache=` for a private cache.
+PROCESS_BVH_CACHE = SceneBVHCache()
 
 
 class Renderer:
-    """Renders the views of a `CameraRig` for agent poses in one scene."""
+    """Renders the views of a `CameraRig` for agent poses in one scene.
 
-    def __init__(self, scene: Scene, rig: CameraRig | None = None, n_threads: int = 0) -> None:
-        import open3d as o3d
+    `backend`: "embree" (default, our Embree binding, BVH shared through `bvh_cache`, default
+    `PROCESS_BVH_CACHE`) or "open3d" (the fallback). `n_threads`: threads per render; 0 = every
+    usable core. Thread-safe: several threads may call `render` on one renderer at once.
+    """
 
+    def __init__(self, scene: Scene, rig: CameraRig | None = None, n_threads: int = 0,
+                 backend: Backend = "embree", bvh_cache: SceneBVHCache | None = None) -> None:
+        if backend not in BACKENDS:
+            raise ConfigError(f"renderer backend must be one of {', '.join(BACKENDS)}, got {backend!r}")
+        if n_threads < 0:
+            raise ConfigError(f"renderer n_threads must be >= 0 (0: every usable core), got {n_threads}")
         limit_blas_threads()
         self.scene = scene
         self.rig = rig or CameraRig.paper()
-        self._n_threads = n_threads
-        self._raycaster = o3d.t.geometry.RaycastingScene(nthreads=n_threads)
-        self._tables = self._build(scene)
+        self.backend: Backend = backend
+        self.n_threads = n_threads
         self._rays_base = {c.name: self._camera_rays_base(c) for c in self.rig.cameras}
         self._n_rays = sum(len(r) for r in self._rays_base.values())
-        self._ray_buffer = np.empty((self._n_rays, 6), dtype=np.float32)
+        self._local = threading.local()  # per-thread ray buffer of rays()
+        self._raycaster: Any = None  # Open3D backend
+        self._bvh: _embree.Bvh | None = None  # Embree backend: the scene's shared BVH
+        self.geometry: SceneGeometry | None = None
+        if backend == "embree":
+            self.geometry = (bvh_cache if bvh_cache is not None else PROCESS_BVH_CACHE).get(scene)
+            self._bvh = self.geometry.bvh
+            self._tables = self.geometry.tables
+            cams = self.rig.cameras
+            self._base_all = np.ascontiguousarray(np.concatenate([self._rays_base[c.name] for c in cams]))
+            self._starts = np.cumsum([0] + [c.width * c.height for c in cams]).astype(np.int64)
+            self._widths = np.array([c.width for c in cams], dtype=np.int32)
+            self._max_depth = np.array([c.max_depth_m for c in cams], dtype=np.float32)
+        else:
+            self._tables = _face_tables(scene)
+            self._raycaster = _build_open3d(scene, self._tables, n_threads)
 
-    def _build(self, scene: Scene) -> _FaceTables:
-        import open3d as o3d
+    def _threads(self) -> int:
+        return self.n_threads or usable_cores()
 
-        order = np.argsort(scene.face_instance, kind="stable")
-        faces_sorted = scene.faces[order]
-        inst_sorted = scene.face_instance[order]
-        ids, starts = np.unique(inst_sorted, return_index=True)
-        ends = np.append(starts[1:], len(order))
-        vertices = o3d.core.Tensor.from_numpy(np.ascontiguousarray(scene.vertices, dtype=np.float32))
-        for s, e in zip(starts, ends, strict=True):
-            tri = o3d.core.Tensor.from_numpy(np.ascontiguousarray(faces_sorted[s:e], dtype=np.uint32))
-            self._raycaster.add_triangles(vertices, tri)
-        tri_v = scene.vertices[faces_sorted].astype(np.float64)
-        normals = np.cross(tri_v[:, 1] - tri_v[:, 0], tri_v[:, 2] - tri_v[:, 0])
-        normals /= np.maximum(np.linalg.norm(normals, axis=1, keepdims=True), 1e-12)
-        shade = 0.55 + 0.45 * np.abs(normals @ _LIGHT)
-        rgb = scene.face_colors[order].astype(np.float64) * shade[:, None]
-        tex_index = {name: k for k, name in enumerate(TEXTURES)}
-        inst_tex = {iid: tex_index.get(inst.texture, 0) for iid, inst in scene.instances.items()}
-        lut = np.zeros(int(inst_sorted.max()) + 1 if len(inst_sorted) else 1, dtype=np.uint8)
-        for iid, t in inst_tex.items():
-            if iid < len(lut):
-                lut[iid] = t
-        rgba = np.concatenate([np.clip(rgb, 0, 255).astype(np.uint8), np.full((len(rgb), 1), 255, np.uint8)], axis=1)
-        return _FaceTables(
-            packed_rgba=np.ascontiguousarray(rgba).view(np.uint32).reshape(-1),
-            texture=lut[inst_sorted],
-            instance=ids.astype(np.int32),
-            offsets=starts.astype(np.int64),
-        )
+    def _embree_bvh(self) -> _embree.Bvh:
+        if self._bvh is None:
+            raise SimulatorError(f"this renderer uses the {self.backend} backend, which has no Embree BVH")
+        return self._bvh
 
     @staticmethod
     def _camera_rays_base(spec: CameraSpec) -> FloatArray:
@@ -100,9 +284,11 @@ class Renderer:
         """Rays (N, 6) [origin, direction] of all cameras, concatenated in rig order.
 
         Base-frame directions are cached per camera; a pose only rotates them by yaw.
-        The array is the renderer's own buffer, overwritten by the next call.
+        The array is this thread's buffer of the renderer, overwritten by its next call.
         """
-        out = self._ray_buffer  # reused: a fresh 22 MB buffer per step costs page faults
+        out = getattr(self._local, "rays", None)
+        if out is None:  # reused: a fresh 22 MB buffer per step costs page faults
+            out = self._local.rays = np.empty((self._n_rays, 6), dtype=np.float32)
         start = 0
         for cam in self.rig.cameras:
             base = self._rays_base[cam.name]
@@ -113,18 +299,71 @@ class Renderer:
         return out
 
     def cast(self, rays: npt.NDArray[np.float32]) -> dict[str, npt.NDArray[np.generic]]:
-        """Embree hits for (N, 6) rays: t_hit, geometry_ids, primitive_ids (zero-copy views)."""
+        """Nearest hits of (N, 6) rays, without shading: `t_hit` (inf: none) and `face_ids`
+        (index into the scene's faces; 2**32 - 1: none)."""
+        if self.backend == "open3d":
+            hits = self._cast_open3d(rays)
+            gid, prim = hits["geometry_ids"], hits["primitive_ids"].astype(np.int64)
+            hit = gid != _INVALID
+            sorted_face = np.where(hit, self._tables.offsets[np.where(hit, gid, 0)] + prim, 0)
+            face = np.where(hit, self._tables.order[sorted_face], _INVALID).astype(np.uint32)
+            return {"t_hit": hits["t_hit"], "face_ids": face}
+        t = np.empty(len(rays), dtype=np.float32)
+        sorted_face = np.empty(len(rays), dtype=np.uint32)
+        self._embree_bvh().intersect(np.ascontiguousarray(rays, dtype=np.float32), t, sorted_face, self._threads())
+        hit = sorted_face != _INVALID
+        face = np.where(hit, self._tables.order[np.where(hit, sorted_face, 0)], _INVALID).astype(np.uint32)
+        return {"t_hit": t, "face_ids": face}
+
+    def cast_raw(self, rays: npt.NDArray[np.float32]) -> None:
+        """The backend's ray cast alone, results discarded (what `hsgm bench sim` times as raw)."""
+        if self.backend == "open3d":
+            self._cast_open3d(rays)
+            return
+        n = len(rays)
+        self._embree_bvh().intersect(rays, np.empty(n, np.float32), np.empty(n, np.uint32), self._threads())
+
+    def _cast_open3d(self, rays: npt.NDArray[np.float32]) -> dict[str, npt.NDArray[np.generic]]:
+        """Open3D's hits for (N, 6) rays: t_hit, geometry_ids, primitive_ids (zero-copy views)."""
         import open3d as o3d
 
-        hits = self._raycaster.cast_rays(o3d.core.Tensor.from_numpy(rays), nthreads=self._n_threads)
+        hits = self._raycaster.cast_rays(o3d.core.Tensor.from_numpy(rays), nthreads=self.n_threads)
         return {k: hits[k].numpy() for k in ("t_hit", "geometry_ids", "primitive_ids")}
 
     def render(self, pose: Pose) -> dict[str, View]:
         """All views of the rig for an agent at `pose` (feet position, yaw)."""
         if not (np.all(np.isfinite(pose.position)) and np.isfinite(pose.yaw)):
             raise SimulatorError(f"cannot render a non-finite pose: position {pose.position.tolist()}, yaw {pose.yaw}")
+        if self.backend == "open3d":
+            return self._render_open3d(pose)
+        return self._render_embree(pose)
+
+    def _render_embree(self, pose: Pose) -> dict[str, View]:
+        tb = self._tables
+        x, y, z = (float(v) for v in pose.position)
+        cams = self.rig.cameras
+        origins = np.array([[x, y, z + cam.height_m] for cam in cams], dtype=np.float32)
+        rgb = np.empty((self._n_rays, 3), dtype=np.uint8)
+        depth = np.empty(self._n_rays, dtype=np.float32)
+        instance = np.empty(self._n_rays, dtype=np.int32)
+        self._embree_bvh().render(self._base_all, self._starts, self._widths, origins, float(pose.yaw), self._max_depth,
+                         tb.packed_rgba, tb.texture, tb.face_instance, int(_SKY), rgb, depth, instance,
+                         self._threads())
+        views: dict[str, View] = {}
+        for k, cam in enumerate(cams):
+            sl = slice(int(self._starts[k]), int(self._starts[k + 1]))
+            views[cam.name] = View(
+                camera=cam,
+                rgb=rgb[sl].reshape(cam.height, cam.width, 3),
+                depth=depth[sl].reshape(cam.height, cam.width),
+                T_world_camera=T_world_camera(pose, cam),
+                instance=instance[sl].reshape(cam.height, cam.width),
+            )
+        return views
+
+    def _render_open3d(self, pose: Pose) -> dict[str, View]:
         rays = self.rays(pose)
-        hits = self.cast(rays)
+        hits = self._cast_open3d(rays)
         views: dict[str, View] = {}
         start = 0
         tb = self._tables
