@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import time
 from functools import cache
 
 import numpy as np
@@ -216,12 +215,16 @@ def test_stairs_join_the_floors_on_the_navmesh(seed: int) -> None:
     assert flight <= d < flight + 3.0
 
 
-def test_generation_is_fast_and_triangle_count_reasonable() -> None:
-    t = time.perf_counter()
-    h = build_house(11, 2)
-    elapsed = time.perf_counter() - t
-    assert elapsed < 5.0
-    assert 5_000 <= len(h.scene.faces) <= 400_000
+@pytest.mark.parametrize(("seed", "floors"), HOUSES)
+def test_mesh_has_a_reasonable_triangle_count_and_no_waste(seed: int, floors: int) -> None:
+    """Generation speed is `hsgm bench`'s; here: every triangle and vertex the house makes is needed."""
+    scene = house(seed, floors).scene
+    v, f = np.asarray(scene.vertices), np.asarray(scene.faces)
+    assert 2_000 * floors <= len(f) <= 200_000 * floors
+    area = 0.5 * np.linalg.norm(np.cross(v[f[:, 1]] - v[f[:, 0]], v[f[:, 2]] - v[f[:, 0]]), axis=1)
+    assert area.min() > 1e-8  # no degenerate triangles
+    assert len(np.unique(np.sort(f, axis=1), axis=0)) == len(f)  # no triangle twice
+    assert np.unique(f).size == len(v)  # no vertex left unused
 
 
 def test_furnisher_keeps_a_clear_walkway() -> None:
