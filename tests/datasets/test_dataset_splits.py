@@ -76,7 +76,7 @@ def test_names_and_paths_resolve_and_unknown_ones_are_refused(data: Path, vlnce_
     assert resolve_dataset(str(f)) == f
     with pytest.raises(DatasetError, match="built-in split"):
         resolve_dataset("synth-r2r/nope")
-    assert set(BUILTIN_SPLITS) == {"synth-r2r/val_unseen", "synth-rxr/val_unseen", "synth-objectnav/val"}
+    assert {"synth-r2r/val_unseen", "synth-rxr/val_unseen", "synth-objectnav/val"} <= set(BUILTIN_SPLITS)
     with pytest.raises(DatasetError, match="outside"):
         scene_path("../../etc/passwd")
 

@@ -213,8 +213,11 @@ def rxr_file(split_dir: str | Path, role: str = "guide") -> Path:
 
 
 def object_goals(dataset: Dataset, episode: Episode) -> tuple[Any, ...]:
-    """The `ObjectGoal`s of an ObjectNav episode (empty when the category has none)."""
-    return dataset.goals_by_category.get(goals_key(episode.scene_id, episode.object_category or ""), ())
+    """The `ObjectGoal`s of an ObjectNav episode (empty when the category has none); of its
+    `object_name` only, when it is targeted by a fine-grained name."""
+    objs = dataset.goals_by_category.get(goals_key(episode.scene_id, episode.object_category or ""), ())
+    name = episode.extra.get("object_name")
+    return objs if name is None else tuple(g for g in objs if g.extra.get("name") == name)
 
 
 def check_file(path: str | Path, max_errors: int = 5) -> tuple[Dataset | None, list[str]]:

@@ -18,14 +18,18 @@ import numpy as np
 
 from hsgm.datasets.dataset import Dataset, GroundTruth
 from hsgm.datasets.gt import FollowerConfig, follow
+from hsgm.datasets.human import HumanConfig, Walk, describe_human
 from hsgm.datasets.instructions import InstructionConfig, describe
 from hsgm.datasets.r2r import build_vocab, encode, tokenize_words
-from hsgm.datasets.route import read_route
+from hsgm.datasets.relations import SceneFacts
+from hsgm.datasets.route import RouteConfig, read_route
 from hsgm.errors import ConfigError
 from hsgm.scenes.model import Scene
 from hsgm.types import Episode, FloatArray, Goal, Instruction, Pose
 
 FLOOR_TOLERANCE_M = 0.25  # a start / goal lies within this of a floor surface (not on stairs)
+STYLES = ("r2r", "rxr", "human")  # human: R2R-CE's format, worded as people write (hsgm.datasets.human)
+_STREAM = {"r2r": 0, "rxr": 1, "human": 3}  # the third word of each scene's random seed, by style
 
 
 class Surface(Protocol):
@@ -53,7 +57,7 @@ class SceneSource:
 class VlnGenConfig:
     """R2R / RxR episode sampling (defaults: R2R-CE's statistics)."""
 
-    style: str = "r2r"  # "r2r" (15-60 words) or "rxr" (60-150 words, en-US)
+    style: str = "r2r"  # "r2r" (15-60 words), "rxr" (60-150 words, en-US) or "human" (R2R-CE train's lengths)
     episodes_per_scene: int = 20
     instructions_per_path: int = 1  # R2R has 3 instructions per trajectory
     min_geodesic_m: float = 5.0
@@ -68,10 +72,11 @@ class VlnGenConfig:
     seed: int = 0
     follower: FollowerConfig = field(default_factory=FollowerConfig)
     wording: InstructionConfig = field(default_factory=InstructionConfig)
+    human: HumanConfig = field(default_factory=HumanConfig)  # the "human" style's wording
 
     def validate(self) -> None:
-        if self.style not in ("r2r", "rxr"):
-            raise ConfigError(f"style must be 'r2r' or 'rxr', got '{self.style}'")
+        if self.style not in STYLES:
+            raise ConfigError(f"style must be one of {', '.join(STYLES)}; got '{self.style}'")
         if not 0 < self.min_geodesic_m < self.target_mean_m < self.max_geodesic_m:
             raise ConfigError("need 0 < min_geodesic_m < target_mean_m < max_geodesic_m")
         if not 2 <= self.min_reference_points <= self.max_reference_points:
@@ -85,7 +90,10 @@ def floor_points(
     heights = {f.index: f.height for f in scene.floors} or {0: 0.0}
     out: list[FloatArray] = []
     for _ in range(4 * n):
-        p = np.asarray(surface.sample_navigable_point(rng, floor), dtype=np.float64)
+        try:
+            p = np.asarray(surface.sample_navigable_point(rng, floor), dtype=np.float64)
+        except RuntimeError:  # Detour's findRandomPoint fails now and then; draw again
+            continue
         if min(abs(p[2] - h) for h in heights.values()) < FLOOR_TOLERANCE_M:
             out.append(p)
             if len(out) == n:
@@ -181,13 +189,14 @@ def sample_trajectory(src: SceneSource, rng: np.random.Generator, cfg: VlnGenCon
 
 
 def generate_vln(sources: Sequence[SceneSource], cfg: VlnGenConfig = VlnGenConfig()) -> Dataset:
-    """R2R-CE (`style='r2r'`) or RxR-CE (`'rxr'`) episodes over `sources`, with `_gt` records."""
+    """R2R-CE (`style='r2r'` or `'human'`) or RxR-CE (`'rxr'`) episodes over `sources`, with `_gt` records."""
     cfg.validate()
     episodes: list[Episode] = []
     gt: dict[str, GroundTruth] = {}
     trajectory = 0
     for index, src in enumerate(sources):
-        rng = np.random.default_rng([cfg.seed, index, 0 if cfg.style == "r2r" else 1])
+        rng = np.random.default_rng([cfg.seed, index, _STREAM[cfg.style]])
+        facts = SceneFacts.from_scene(src.scene) if cfg.style == "human" else None
         multi = len({f.index for f in src.scene.floors}) > 1
         wanted = math.ceil(cfg.episodes_per_scene / cfg.instructions_per_path)
         made = tries = crossed = 0
@@ -201,7 +210,7 @@ def generate_vln(sources: Sequence[SceneSource], cfg: VlnGenConfig = VlnGenConfi
             for _ in range(cfg.instructions_per_path):
                 if sum(e.scene_id == src.scene_id for e in episodes) >= cfg.episodes_per_scene:
                     break
-                ep = _episode(src, traj, trajectory, len(episodes), rng, cfg)
+                ep = _episode(src, traj, trajectory, len(episodes), rng, cfg, facts)
                 episodes.append(ep)
                 gt[ep.episode_id] = traj.gt
             made += 1
@@ -216,9 +225,14 @@ def _episode(
     number: int,
     rng: np.random.Generator,
     cfg: VlnGenConfig,
+    facts: SceneFacts | None = None,
 ) -> Episode:
-    route = read_route(src.scene, traj.path, traj.start.yaw)
-    text = describe(route, rng, cfg.style, cfg.wording)
+    if facts is not None:  # the human style
+        route = read_route(src.scene, traj.path, traj.start.yaw, RouteConfig(structure_landmarks=True))
+        text = describe_human(route, Walk.of(traj.path), facts, rng, cfg.human)
+    else:
+        route = read_route(src.scene, traj.path, traj.start.yaw)
+        text = describe(route, rng, cfg.style, cfg.wording)
     inst_id = str(number) if cfg.style == "rxr" else None
     extra: dict[str, Any] = {}
     if cfg.style == "rxr":

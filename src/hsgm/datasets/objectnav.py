@@ -5,6 +5,10 @@ Episodes carry `object_category` and `info` {`geodesic_distance`,
 from the top-level `goals_by_category["<scene file>_<category>"]`, whose goals
 have `object_id`, `position` and `view_points` [{`agent_state` {`position`,
 `rotation`}, `iou`}].
+
+Our extension (absent from public files, which read as before): an episode targeted by
+a fine-grained name has `object_name` beside `object_category`, and its goals are the
+category's goal objects whose `name` is that name.
 """
 
 from __future__ import annotations
@@ -117,7 +121,10 @@ def parse_episode(record: object, file: str, goals_by_category: Mapping[str, tup
     inline = read_list(rec.get("goals", []), "goals", where)
     if inline:
         extra["goals"] = inline
-    goals = tuple(g.as_goal(DEFAULT_SUCCESS_DISTANCE) for g in goals_by_category.get(goals_key(scene_id, category), ()))
+    objs = goals_by_category.get(goals_key(scene_id, category), ())
+    if "object_name" in rec:
+        objs = named_goals(objs, read_str(rec["object_name"], "object_name", where), where)
+    goals = tuple(g.as_goal(DEFAULT_SUCCESS_DISTANCE) for g in objs)
     return Episode(
         episode_id=where.episode_id or "",
         scene_id=scene_id,
@@ -128,6 +135,14 @@ def parse_episode(record: object, file: str, goals_by_category: Mapping[str, tup
         object_category=category,
         extra=extra,
     )
+
+
+def named_goals(objs: tuple[ObjectGoal, ...], name: str, where: Where) -> tuple[ObjectGoal, ...]:
+    """The goal objects called `name` (an episode's `object_name`); raises when there is none."""
+    out = tuple(g for g in objs if g.extra.get("name") == name)
+    if objs and not out:
+        raise where.fail("object_name", f"no goal object of its category is named '{name}'")
+    return out
 
 
 def write_episode(episode: Episode) -> dict[str, Any]:

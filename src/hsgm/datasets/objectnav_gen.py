@@ -5,6 +5,11 @@ episode picks a category present with view points, a start on a floor surface wh
 geodesic distance to the nearest view point is in range (on multi-floor scenes a
 share on another floor), and records `info` {geodesic_distance, euclidean_distance,
 closest_goal_object_id}. Goals go to `goals_by_category["<scene file>_<category>"]`.
+
+Targets by fine-grained name (`by_name_fraction`): `object_category` stays the mpcat40
+category, so every reader sees a valid ObjectNav episode; the record adds `object_name`
+("armchair"), and every goal object carries its `name`. Such an episode's goals are the
+objects of its category with that name (`hsgm.datasets.objectnav.parse_episode`).
 """
 
 from __future__ import annotations
@@ -44,6 +49,7 @@ class ObjectNavGenConfig:
     cross_floor_fraction: float = 0.3  # on multi-floor scenes (>= 0.2 required)
     max_tries_factor: int = 20
     seed: int = 0
+    by_name_fraction: float = 0.0  # share of episodes whose target is a fine-grained name, not the category
     view: ViewPointConfig = field(default_factory=ViewPointConfig)
 
     def validate(self) -> None:
@@ -51,6 +57,8 @@ class ObjectNavGenConfig:
             raise ConfigError("ObjectNav generation needs at least one goal category")
         if not 0 <= self.min_geodesic_m < self.max_geodesic_m:
             raise ConfigError("need 0 <= min_geodesic_m < max_geodesic_m")
+        if not 0.0 <= self.by_name_fraction <= 1.0:
+            raise ConfigError(f"by_name_fraction must be in [0, 1], got {self.by_name_fraction}")
 
 
 def scene_goals(src: SceneSource, cfg: ObjectNavGenConfig) -> dict[str, tuple[ObjectGoal, ...]]:
@@ -74,6 +82,8 @@ def scene_goals(src: SceneSource, cfg: ObjectNavGenConfig) -> dict[str, tuple[Ob
             "room_id": None if room is None else str(room.id),
             "room_name": None if room is None else room.type,
         }
+        if inst.name is not None:  # named scenes only, so unnamed scenes' goals are as before
+            extra["name"] = inst.name
         goal = ObjectGoal(iid, inst.category, (box[0] + box[1]) / 2, vps, extra)
         out.setdefault(inst.category, []).append(goal)
     return {k: tuple(v) for k, v in out.items()}
@@ -127,12 +137,24 @@ def _scene_episodes(
         cross = bool(cross_pairs) and crossed < math.ceil(cfg.cross_floor_fraction * (len(out) + 1))
         pairs = cross_pairs if cross else same
         category, floor = pairs[int(rng.integers(len(pairs)))]
-        ep = _try_episode(src, goals[category], category, floor, rng, cfg, first_id + len(out))
+        objs, name = goals[category], None
+        if cfg.by_name_fraction > 0 and rng.random() < cfg.by_name_fraction:
+            objs, name = _by_name(objs, rng)
+        ep = _try_episode(src, objs, category, floor, rng, cfg, first_id + len(out), name)
         if ep is None:
             continue
         crossed += int(ep.extra.get("_crosses_floor", False))
         out.append(ep)
     return out
+
+
+def _by_name(objs: tuple[ObjectGoal, ...], rng: np.random.Generator) -> tuple[tuple[ObjectGoal, ...], str | None]:
+    """The objects of one fine-grained name drawn among those present, and the name (None: none named)."""
+    names = sorted({str(g.extra["name"]) for g in objs if "name" in g.extra})
+    if not names:
+        return objs, None
+    name = names[int(rng.integers(len(names)))]
+    return tuple(g for g in objs if g.extra.get("name") == name), name
 
 
 def _try_episode(
@@ -143,6 +165,7 @@ def _try_episode(
     rng: np.random.Generator,
     cfg: ObjectNavGenConfig,
     number: int,
+    name: str | None = None,
 ) -> Episode | None:
     """An episode for `category` starting on `floor`; None when this draw does not fit."""
     starts = floor_points(src.navmesh, src.scene, rng, floor, 1)
@@ -167,6 +190,8 @@ def _try_episode(
         "_episode_id_type": "str",
         "_crosses_floor": crosses,
     }
+    if name is not None:
+        extra["object_name"] = name
     return Episode(
         episode_id=str(number),
         scene_id=src.scene_id,

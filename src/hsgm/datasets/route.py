@@ -14,10 +14,11 @@ import numpy as np
 import numpy.typing as npt
 
 from hsgm.scenes.categories import STRUCTURE
-from hsgm.scenes.model import Scene
+from hsgm.scenes.model import Instance, Scene
 from hsgm.types import FloatArray
 
 NOT_LANDMARKS = STRUCTURE | {"objects", "misc", "void", "lighting", "blinds", "curtain"}
+PLAIN_NAMES = frozenset({"wall", "door", "door frame", "window", "stairs", "ceiling light", "pendant lamp"})
 STEP_M = 0.2  # densification step along the path
 
 
@@ -33,6 +34,7 @@ class RouteConfig:
     goal_landmark_m: float = 1.6  # the goal's landmark lies within this of the goal
     min_room_run_m: float = 0.6  # shorter stays in a room are noise (doorway corners)
     stairs_slope: float = 0.25  # |dz / ds| above this is climbing stairs
+    structure_landmarks: bool = False  # railings, columns and named structure are landmarks too
 
 
 @dataclass(frozen=True)
@@ -45,6 +47,7 @@ class Landmark:
     room: str | None
     size_m: float  # largest box extent
     room_id: int | None = None  # the scene room it stands in (None: none)
+    name: str | None = None  # fine-grained name ("armchair"); None: the category is all we know
 
 
 @dataclass(frozen=True)
@@ -63,6 +66,7 @@ class RouteEvent:
     slight: bool = False
     landmark: Landmark | None = None
     near_door: bool = False
+    room_id: int | None = None  # the scene room left / entered / stopped in
 
 
 @dataclass(frozen=True)
@@ -185,22 +189,34 @@ def stairs_events(pts: FloatArray, s: FloatArray, cfg: RouteConfig) -> list[tupl
     return out
 
 
-def landmarks(scene: Scene) -> tuple[list[Landmark], FloatArray]:
-    """Nameable instances and their boxes (K x 2 x 3)."""
+def landmarks(scene: Scene, structure: bool = False) -> tuple[list[Landmark], FloatArray]:
+    """Nameable instances and their boxes (K x 2 x 3).
+
+    With `structure`, what people also point at joins them: railings, columns, and any
+    instance whose fine-grained name says more than its plain kind ("low wall", "glass
+    door", "rug", "floor lamp"; not "wall", "door frame" or a floor).
+    """
     bounds = scene.instance_bounds()
     rooms = {r.id: r.type for r in scene.rooms}
     items, boxes = [], []
     for iid, inst in scene.instances.items():
-        if inst.category in NOT_LANDMARKS or iid not in bounds:
+        if iid not in bounds or (inst.category in NOT_LANDMARKS and not (structure and _structure_landmark(inst))):
             continue
         box = bounds[iid]
         size = float(np.max(box[1] - box[0]))
         if size < 0.25:
             continue
         room = rooms.get(inst.room_id) if inst.room_id is not None else None
-        items.append(Landmark(iid, inst.category, inst.color_name, room, size, inst.room_id))
+        items.append(Landmark(iid, inst.category, inst.color_name, room, size, inst.room_id, inst.name))
         boxes.append(box)
     return items, np.array(boxes).reshape(-1, 2, 3)
+
+
+def _structure_landmark(inst: Instance) -> bool:
+    """A part of the building (or a small named thing) people point at; see `landmarks`."""
+    if inst.category in ("railing", "column"):
+        return True
+    return inst.name is not None and inst.name not in PLAIN_NAMES and inst.category not in ("floor", "ceiling", "void")
 
 
 def box_distance_xy(pts: FloatArray, boxes: FloatArray) -> FloatArray:
@@ -235,8 +251,8 @@ def read_route(
     runs = room_runs(ids, s, cfg.min_room_run_m)
     events: list[RouteEvent] = []
     for (ra, _, end_a), (rb, start_b, _) in pairwise(runs):
-        events.append(RouteEvent("exit", end_a, room=names[ra]))
-        events.append(RouteEvent("enter", start_b, room=names[rb]))
+        events.append(RouteEvent("exit", end_a, room=names[ra], room_id=ra))
+        events.append(RouteEvent("enter", start_b, room=names[rb], room_id=rb))
     doors = [e.s for e in events]
     for st, a in turn_events(path, cfg):
         if start_yaw is not None and (st < 1.0 or (st < 2.5 and abs(a) >= cfg.around_deg)):
@@ -248,14 +264,15 @@ def read_route(
     for st, direction in stairs_events(pts, s, cfg):
         events.append(RouteEvent("stairs", st, direction=direction))
         events = [_exit_before(e, st) for e in events]
-    items, boxes = landmarks(scene)
+    items, boxes = landmarks(scene, cfg.structure_landmarks)
     goal_lm = _goal_landmark(pts[-1], int(rooms[-1]), items, boxes, cfg)
     events.extend(_passed(pts, s, rooms, items, boxes, goal_lm, cfg))
     start_lms = _near(pts[0], int(rooms[0]), items, boxes, 3.0)
     start_room = names[runs[0][0]] if runs else None
     goal_room = names[runs[-1][0]] if runs else None
     floor_pts = floors_of(scene, pts[[0, -1], 2])
-    events.append(RouteEvent("goal", float(s[-1]), goal_room, landmark=goal_lm))
+    goal_id = runs[-1][0] if runs else None
+    events.append(RouteEvent("goal", float(s[-1]), goal_room, landmark=goal_lm, room_id=goal_id))
     events.sort(key=lambda e: (e.s, _ORDER[e.kind]))
     return Route(
         events=(RouteEvent("start", 0.0, start_room, _start_turn(path, start_yaw)), *events),
@@ -271,7 +288,7 @@ def read_route(
 def _exit_before(e: RouteEvent, stairs_s: float) -> RouteEvent:
     """Leaving a room just after the stairs begin is said before the stairs."""
     if e.kind == "exit" and stairs_s <= e.s < stairs_s + 2.5:
-        return RouteEvent("exit", stairs_s - 0.01, e.room)
+        return RouteEvent("exit", stairs_s - 0.01, e.room, room_id=e.room_id)
     return e
 
 
