@@ -179,3 +179,14 @@ def test_renderers_given_no_cache_share_the_process_cache() -> None:
     first, second = Renderer(scene), Renderer(scene)
     assert first.geometry is second.geometry
     assert first.geometry is PROCESS_BVH_CACHE.get(scene)
+
+
+def test_the_cache_counts_what_its_renderers_render() -> None:
+    cache = SceneBVHCache()
+    scene = samples.box_room()
+    one, two = Renderer(scene, n_threads=1, bvh_cache=cache), Renderer(scene, n_threads=2, bvh_cache=cache)
+    for r in (one, two, two):
+        r.render(Pose([1.0, 1.5, 0.0], 0.0))
+    stats = cache.stats.snapshot()
+    assert stats["renders"] == 3
+    assert stats["cpu_s"] > 0.0 and stats["wall_s"] > 0.0

@@ -2,12 +2,15 @@
 
 from __future__ import annotations
 
-from typing import Annotated
+from typing import TYPE_CHECKING, Annotated
 
 import typer
 
 from hsgm.cli.common import print_json, resolve_scene
-from hsgm.errors import ConfigError
+from hsgm.errors import ConfigError, SceneError
+
+if TYPE_CHECKING:
+    from hsgm.scenes.model import Scene
 
 app = typer.Typer(no_args_is_help=True)
 
@@ -23,30 +26,66 @@ def default_bench_scene() -> str:
 @app.command("sim")
 def sim(
     scene: Annotated[str | None, typer.Option(help="scene (file, sample:<name>, house:<index>); default: largest built-in two-floor house")] = None,
+    style: Annotated[str, typer.Option(help="without --scene: spine (the default house) or open (the first "
+                                            "built-in open-style house, two floors)")] = "spine",
     repeats: Annotated[int, typer.Option(min=5, help="timed repeats per measurement")] = 20,
     json_out: Annotated[bool, typer.Option("--json", help="print JSON (always on)")] = True,
 ) -> None:
-    """Render / navmesh / step timings; medians over the repeats."""
+    """Render (Embree against the Open3D path, 1 and 2 threads) / navmesh / step timings; medians over the repeats."""
     from hsgm.sim.bench import bench_sim
     from hsgm.sim.renderer import limit_blas_threads
 
+    if style not in ("spine", "open"):
+        raise ConfigError(f"--style must be spine or open, got {style!r}")
     limit_blas_threads()
-    print_json(bench_sim(resolve_scene(scene or default_bench_scene()), repeats=repeats))
+    if scene is None and style == "open":
+        from hsgm.scenes.builtin import builtin_open_house
+
+        chosen = builtin_open_house(0)
+    else:
+        chosen = resolve_scene(scene or default_bench_scene())
+    print_json(bench_sim(chosen, repeats=repeats))
+
+
+def bench_scene(spec: str) -> Scene:
+    """The scene of a `bench map --scene` value: spine / open (largest two-floor house of the
+    style), open:<i> (built-in open-style house i), or what `resolve_scene` takes."""
+    from hsgm.eval.bench_map import STYLES, largest_two_floor
+
+    if spec in STYLES:
+        spec = largest_two_floor(spec)
+    if not spec.startswith("open:"):
+        return resolve_scene(spec)
+    from hsgm.scenes.builtin import builtin_open_house
+
+    try:
+        index = int(spec.split(":", 1)[1])
+    except ValueError as exc:
+        raise SceneError(f"'{spec}': give a built-in open-style house index, e.g. open:0") from exc
+    return builtin_open_house(index)
 
 
 @app.command("map")
 def map_(
-    scene: Annotated[str | None, typer.Option(help="scene; default: largest built-in two-floor house")] = None,
+    scene: Annotated[str | None, typer.Option(help="scene file, sample:<name>, house:<i>, open:<i> (built-in open-style "
+                                                   "house), spine / open (largest two-floor house of the style); "
+                                                   "default: spine")] = None,
     steps: Annotated[int, typer.Option(min=20, help="timed steps")] = 120,
     memory_steps: Annotated[int, typer.Option(min=50, help="steps mapped before measuring memory")] = 500,
+    compare: Annotated[bool, typer.Option("--compare", help="bench the largest two-floor spine and open houses "
+                                                            "(or --scene and the open house) in one run, one JSON")] = False,
     json_out: Annotated[bool, typer.Option("--json", help="print JSON (always on)")] = True,
 ) -> None:
     """Map-stack latency per module (IS, PU, WG, BR, PP) on a replayed trajectory; map memory."""
-    from hsgm.eval.bench_map import bench_map
+    from hsgm.eval import bench_map as bm
     from hsgm.sim.renderer import limit_blas_threads
 
     limit_blas_threads()
-    print_json(bench_map(resolve_scene(scene or default_bench_scene()), steps=steps, memory_steps=memory_steps))
+    if not compare:
+        print_json(bm.bench_map(bench_scene(scene or "spine"), steps=steps, memory_steps=memory_steps))
+        return
+    specs = {scene or "spine": bench_scene(scene or "spine"), "open": bench_scene("open")}
+    print_json(bm.compare(specs, steps=steps, memory_steps=memory_steps))
 
 
 @app.command("eval")

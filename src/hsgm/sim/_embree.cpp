@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <ctime>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -49,13 +50,24 @@ void check(RTCDevice device, const char* what) {
   if (e != RTC_ERROR_NONE) throw std::runtime_error(std::string("embree: ") + what + " failed: " + error_name(e));
 }
 
+// CPU seconds the calling thread has used.
+inline double thread_cpu_s() {
+  timespec ts;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
 // Runs body(tile) for tile in [0, n_tiles) on n_threads threads (the caller is one of them);
 // tiles are handed out one at a time, so a thread slowed by a busy core takes fewer.
+// Returns the CPU seconds all of them spent in it.
 template <typename F>
-void run_tiles(int64_t n_tiles, int n_threads, F body) {
+double run_tiles(int64_t n_tiles, int n_threads, F body) {
   std::atomic<int64_t> next{0};
+  std::atomic<int64_t> cpu_ns{0};
   auto worker = [&]() {
+    const double c0 = thread_cpu_s();
     for (int64_t t = next.fetch_add(1); t < n_tiles; t = next.fetch_add(1)) body(t);
+    cpu_ns.fetch_add(static_cast<int64_t>((thread_cpu_s() - c0) * 1e9));
   };
   const int extra = static_cast<int>(std::min<int64_t>(std::max(1, n_threads), n_tiles)) - 1;
   std::vector<std::thread> pool;
@@ -63,6 +75,7 @@ void run_tiles(int64_t n_tiles, int n_threads, F body) {
   for (int j = 0; j < extra; ++j) pool.emplace_back(worker);
   worker();
   for (auto& t : pool) t.join();
+  return 1e-9 * static_cast<double>(cpu_ns.load());
 }
 
 // Lane j of a packet: the query from (ox, oy, oz) along (dx, dy, dz) over [0, inf).
@@ -197,11 +210,11 @@ class Bvh {
     });
   }
 
-  // All cameras of a rig for one pose. Camera k owns pixels [starts[k], starts[k+1]) of the
+  // All cameras of a rig for one pose; returns the CPU seconds its threads spent tracing and shading. Camera k owns pixels [starts[k], starts[k+1]) of the
   // outputs, rows of widths[k]; its rays start at origins[k] with directions R_z(yaw) * base[i].
   // Tiles are 4 rows of one camera, traced as 4 x 2 packets of 8 coherent rays (measured: 1.6x
   // faster than ray by ray on AVX2, Embree's native packet width there).
-  void render(carray<float> base, carray<int64_t> starts, carray<int32_t> widths, carray<float> origins, float yaw,
+  double render(carray<float> base, carray<int64_t> starts, carray<int32_t> widths, carray<float> origins, float yaw,
               carray<float> max_depth, carray<uint32_t> face_rgba, carray<uint8_t> face_texture,
               carray<int32_t> face_instance, uint32_t sky, carray<uint8_t> rgb_out, carray<float> depth_out,
               carray<int32_t> instance_out, int n_threads) const {
@@ -234,7 +247,7 @@ class Bvh {
                        rgb_out.mutable_data(), depth_out.mutable_data(), instance_out.mutable_data()};
     const float c = std::cos(yaw), s = std::sin(yaw);
     py::gil_scoped_release release;
-    run_tiles(static_cast<int64_t>(tile_cam.size()), n_threads, [&](int64_t tile) {
+    return run_tiles(static_cast<int64_t>(tile_cam.size()), n_threads, [&](int64_t tile) {
       const int64_t k = tile_cam[tile], row0 = tile_row[tile], width = w(k), start = st(k);
       const int64_t rows = std::min(kTileRows, (st(k + 1) - start) / width - row0);
       const float ox = o(k, 0), oy = o(k, 1), oz = o(k, 2), max_d = md(k);

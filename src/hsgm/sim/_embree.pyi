@@ -19,4 +19,5 @@ class Bvh:
                origins: npt.NDArray[np.float32], yaw: float, max_depth: npt.NDArray[np.float32],
                face_rgba: npt.NDArray[np.uint32], face_texture: npt.NDArray[np.uint8],
                face_instance: npt.NDArray[np.int32], sky: int, rgb_out: npt.NDArray[np.uint8],
-               depth_out: npt.NDArray[np.float32], instance_out: npt.NDArray[np.int32], n_threads: int) -> None: ...
+               depth_out: npt.NDArray[np.float32], instance_out: npt.NDArray[np.int32], n_threads: int) -> float:
+        """Traces and shades all cameras; returns the CPU seconds its threads spent."""

@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import os
 import threading
+import time
 import weakref
 from collections import OrderedDict
 from concurrent.futures import Future
@@ -133,6 +134,28 @@ def build_scene_geometry(scene: Scene, quality: BuildQuality = "medium", key: st
     return SceneGeometry(key or scene.content_hash(), bvh, tables, float(bvh.build_ms))
 
 
+class RenderStats:
+    """Renders counted by the Embree renderers of one cache: calls, wall and CPU seconds (all of a
+    render's threads); thread-safe. `hsgm bench eval` reads it for the CPU a step spends rendering."""
+
+    def __init__(self) -> None:
+        self._lock = threading.Lock()
+        self._renders = 0
+        self._wall_s = 0.0
+        self._cpu_s = 0.0
+
+    def add(self, wall_s: float, cpu_s: float) -> None:
+        with self._lock:
+            self._renders += 1
+            self._wall_s += wall_s
+            self._cpu_s += cpu_s
+
+    def snapshot(self) -> dict[str, float]:
+        """{"renders", "wall_s", "cpu_s"} so far."""
+        with self._lock:
+            return {"renders": self._renders, "wall_s": self._wall_s, "cpu_s": self._cpu_s}
+
+
 class SceneBVHCache:
     """BVHs of the `capacity` most recently used scenes, keyed by `Scene.content_hash()`; thread-safe.
 
@@ -149,6 +172,7 @@ class SceneBVHCache:
         self.capacity = capacity
         self.quality: BuildQuality = quality
         self.builds = 0  # BVHs built so far (a hit builds none)
+        self.stats = RenderStats()  # what the renderers using this cache rendered
         self._items: OrderedDict[str, SceneGeometry] = OrderedDict()
         self._pending: dict[str, Future[SceneGeometry]] = {}
         self._keys: dict[int, tuple[weakref.ref[Scene], str]] = {}
@@ -250,8 +274,11 @@ class Renderer:
         self._raycaster: Any = None  # Open3D backend
         self._bvh: _embree.Bvh | None = None  # Embree backend: the scene's shared BVH
         self.geometry: SceneGeometry | None = None
+        self._stats: RenderStats | None = None
         if backend == "embree":
-            self.geometry = (bvh_cache if bvh_cache is not None else PROCESS_BVH_CACHE).get(scene)
+            cache = bvh_cache if bvh_cache is not None else PROCESS_BVH_CACHE
+            self.geometry = cache.get(scene)
+            self._stats = cache.stats
             self._bvh = self.geometry.bvh
             self._tables = self.geometry.tables
             cams = self.rig.cameras
@@ -346,9 +373,12 @@ class Renderer:
         rgb = np.empty((self._n_rays, 3), dtype=np.uint8)
         depth = np.empty(self._n_rays, dtype=np.float32)
         instance = np.empty(self._n_rays, dtype=np.int32)
-        self._embree_bvh().render(self._base_all, self._starts, self._widths, origins, float(pose.yaw), self._max_depth,
-                         tb.packed_rgba, tb.texture, tb.face_instance, int(_SKY), rgb, depth, instance,
-                         self._threads())
+        t0 = time.perf_counter()
+        cpu_s = self._embree_bvh().render(self._base_all, self._starts, self._widths, origins, float(pose.yaw),
+                                          self._max_depth, tb.packed_rgba, tb.texture, tb.face_instance, int(_SKY),
+                                          rgb, depth, instance, self._threads())
+        if self._stats is not None:
+            self._stats.add(time.perf_counter() - t0, cpu_s)
         views: dict[str, View] = {}
         for k, cam in enumerate(cams):
             sl = slice(int(self._starts[k]), int(self._starts[k + 1]))
