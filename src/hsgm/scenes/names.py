@@ -97,8 +97,9 @@ OBJECT_NAMES: dict[str, ObjectName] = {
     **_n("objects", {"rug": ("carpet", "mat", "area rug"), "doormat": ("mat", "door mat"),
                      "clock": ("wall clock",), "trash can": ("bin", "garbage can", "waste bin", "trash bin"),
                      "vase": ("flower vase",), "bowl": ("fruit bowl",), "books": ("book",),
-                     "kettle": (), "box": ("storage box", "boxes"), "jar": ("jars", "container"),
-                     "basket": (), "candle": ("candles",), "umbrella stand": ()}),
+                     "kettle": (), "box": ("storage box", "boxes"), "jar": ("jars", "container", "tin"),
+                     "basket": (), "candle": ("candles",), "shoes": ("shoe",), "bottles": ("bottle", "wine bottles"),
+                     "pool balls": ("billiard balls", "balls")}),
 }
 
 # Room type -> words people use for it (the type itself first).

@@ -115,6 +115,7 @@ class Canvas:
     transform: PlanTransform
     parts: list[Part] = field(default_factory=list)
     named: bool = False  # keep the fine-grained names pieces give (the spine style drops them)
+    detail: int = 0  # 0: furniture of boxes (spine); n > 0: fabric parts rounded, slender posts round (n rings)
 
     def instance(self, category: str, room: int | None, color: str, texture: str = "plain",
                  name: str | None = None) -> int:
@@ -127,8 +128,26 @@ class Canvas:
         b = self.transform.point(hi[0], hi[1])
         wlo = (min(a[0], b[0]), min(a[1], b[1]), float(lo[2]))
         whi = (max(a[0], b[0]), max(a[1], b[1]), float(hi[2]))
-        self.builder.add_box(iid, wlo, whi, color)
+        shape = self._detailed_shape(iid, wlo, whi, role)
+        if shape is None:
+            self.builder.add_box(iid, wlo, whi, color)
+        else:
+            self.builder.add_mesh(iid, *shape, color)
         self.parts.append(Part(iid, wlo, whi, role))
+
+    def _detailed_shape(self, iid: int, lo: tuple[float, float, float], hi: tuple[float, float, float],
+                        role: str) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.int32]] | None:
+        """With `detail`, a soft part (fabric, foliage) becomes a rounded box and a slender post a cylinder,
+        in the same bounds."""
+        if self.detail <= 0 or role == "structure":
+            return None
+        size = np.subtract(hi, lo)
+        inst = self.builder.instances[iid]
+        if (inst.texture == "fabric" or inst.category == "plant") and size.min() >= 0.004:
+            return rounded_box_mesh(lo, hi, self.detail)
+        if size[2] >= 4 * max(size[0], size[1]) and max(size[0], size[1]) <= 0.08:
+            return post_mesh(lo, hi, 2 * self.detail)
+        return None
 
     def mesh(self, iid: int, vertices: npt.ArrayLike, faces: npt.ArrayLike, role: str = "furniture",
              color: Sequence[int] | str | None = None) -> None:
@@ -146,6 +165,38 @@ class Canvas:
         a = self.transform.point(r.x0, r.y0)
         b = self.transform.point(r.x1, r.y1)
         return Rect(min(a[0], b[0]), min(a[1], b[1]), max(a[0], b[0]), max(a[1], b[1]))
+
+
+def rounded_box_mesh(lo: Sequence[float], hi: Sequence[float], rings: int
+                     ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.int32]]:
+    """A box with rounded edges filling [lo, hi] (m): a superellipsoid, `rings` x 2 `rings` quads."""
+    c, h = 0.5 * (np.add(lo, hi)), 0.5 * np.subtract(hi, lo)
+    th = np.linspace(0.0, np.pi, rings + 1)
+    ph = np.linspace(0.0, 2 * np.pi, 2 * rings, endpoint=False)
+    t, p = np.meshgrid(th, ph, indexing="ij")
+    n = np.stack([np.sin(t) * np.cos(p), np.sin(t) * np.sin(p), np.cos(t)], axis=-1).reshape(-1, 3)
+    v = c + h * np.sign(n) * np.abs(n) ** 0.25
+    s = 2 * rings
+    a, b = np.meshgrid(np.arange(rings), np.arange(s), indexing="ij")
+    p0, p1 = (a * s + b).ravel(), (a * s + (b + 1) % s).ravel()
+    faces = np.concatenate([np.stack([p0, p0 + s, p1 + s], 1), np.stack([p0, p1 + s, p1], 1)])
+    return v, faces.astype(np.int32)
+
+
+def post_mesh(lo: Sequence[float], hi: Sequence[float], sides: int
+              ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.int32]]:
+    """A vertical cylinder inscribed in the box [lo, hi] (m), capped, outward winding."""
+    cx, cy = 0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1])
+    rx, ry = 0.5 * (hi[0] - lo[0]), 0.5 * (hi[1] - lo[1])
+    a = np.linspace(0.0, 2 * np.pi, sides, endpoint=False)
+    ring = np.c_[cx + rx * np.cos(a), cy + ry * np.sin(a)]
+    v = np.vstack([np.c_[ring, np.full(sides, lo[2])], np.c_[ring, np.full(sides, hi[2])],
+                   [[cx, cy, lo[2]], [cx, cy, hi[2]]]])
+    i = np.arange(sides)
+    j = (i + 1) % sides
+    faces = np.vstack([np.c_[i, j, sides + j], np.c_[i, sides + j, sides + i],
+                       np.c_[np.full(sides, 2 * sides), j, i], np.c_[np.full(sides, 2 * sides + 1), sides + i, sides + j]])
+    return v, faces.astype(np.int32)
 
 
 def rect_union_outline(rects: Sequence[Rect]) -> npt.NDArray[np.float64]:

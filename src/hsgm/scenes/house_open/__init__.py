@@ -30,6 +30,7 @@ from hsgm.scenes.model import Scene
 from hsgm.scenes.names import DEFAULT_NAMES
 
 GENERATOR = "hsgm.scenes.house_open"
+DETAIL = 10  # rings of rounded soft furnishings (sofas, beds, cushions, curtains); posts get 2x sides
 
 
 @dataclass(frozen=True)
@@ -49,7 +50,7 @@ def build_open_house(seed: int, floors: int = 1, config: HouseConfig | None = No
     plan = plan_open_house(rng, cfg, floors)
     transform = PlanTransform(bool(rng.random() < 0.5), bool(rng.random() < 0.5), bool(rng.random() < 0.5))
     builder = SceneBuilder(f"house_open_{seed}_{floors}f")
-    canvas = Canvas(builder, transform, named=True)
+    canvas = Canvas(builder, transform, named=True, detail=DETAIL)
     room_ids = _add_rooms(builder, canvas, cfg, plan)
     exterior = pick(rng, ("white", "cream", "tan", "gray", "beige"))
     for f in plan.floors:

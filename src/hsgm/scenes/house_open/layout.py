@@ -26,12 +26,14 @@ from hsgm.scenes.categories import OUTDOOR_ROOM_TYPES
 from hsgm.scenes.house.config import HouseConfig
 from hsgm.scenes.house.layout import FloorPlan, Opening, RoomPlan, Segment, _door, wall_segments
 from hsgm.scenes.house.parts import EPS, Rect
+from hsgm.scenes.house.walls import FRAME_PROUD
 from hsgm.scenes.house_open.stairs import SHAPES, StairDesign, design_stairs, hall_size
 
 LOW_WALL_SILL = 1.0  # top of a low wall above the floor (m)
 GLASS_DOOR_WIDTH = (1.8, 2.2)  # wall opening of a glass door (m); one leaf of it stays shut
 FRONT_DOOR_WIDTH = 1.0  # the front door's opening (m)
 JOIN_STRIP = 0.35  # furniture keeps this far from a zone join on either side (m)
+MIN_JOIN = 1.4  # shortest wall segment opened as a zone join (m)
 
 # Width along a band (m) of the rooms that fill the service band and the upper bands.
 BAND_WIDTH: dict[str, tuple[float, float]] = {
@@ -314,13 +316,16 @@ def _ground_openings(rng: np.random.Generator, cfg: HouseConfig, floor: OpenFloo
     shared = _shared(fp)
     zones = set(range(n_zones))
     entry = next(i for i, r in enumerate(fp.rooms) if r.type == "entryway")
+    entry_segs: list[Segment] = []
     for (a, b), segs in shared.items():
         if a in zones and b in zones:
             for s in segs:
                 _zone_join(floor, cfg, s)
         elif entry in (a, b) and (a in zones or b in zones):
-            for s in segs:
-                _entry_join(rng, floor, cfg, s)
+            entry_segs += segs
+    opened = [s for s in entry_segs if s.length >= MIN_JOIN] or [max(entry_segs, key=lambda s: s.length)]
+    for s in opened:  # a shorter piece stays wall, a stub beside a longer join
+        _entry_join(rng, floor, cfg, s)
     index = {id(r): i for i, r in enumerate(fp.rooms)}
     for i, room in enumerate(fp.rooms):
         if i in zones or i == entry or floor.outdoor(i):
@@ -335,8 +340,9 @@ def _ground_openings(rng: np.random.Generator, cfg: HouseConfig, floor: OpenFloo
 
 
 def _zone_join(floor: OpenFloor, cfg: HouseConfig, seg: Segment) -> None:
-    """No wall at all along `seg`; its clear stretch runs between the wall faces at its ends."""
-    half = cfg.wall_thickness / 2
+    """No wall at all along `seg`; its clear stretch runs between the door-frame faces at its ends
+    (a door beside the join may stand FRAME_PROUD out of the wall)."""
+    half = cfg.wall_thickness / 2 + FRAME_PROUD
     floor.plan.openings.append(Opening(seg, seg.a, seg.b, cfg.ceiling_height, "zone"))
     floor.joins.append(Join(seg, (_q(seg.a + half), _q(seg.b - half))))
 
@@ -346,7 +352,7 @@ def _entry_join(rng: np.random.Generator, floor: OpenFloor, cfg: HouseConfig, se
     if seg.length < 3.2 or rng.random() >= 0.55:
         _zone_join(floor, cfg, seg)
         return
-    half = cfg.wall_thickness / 2
+    half = cfg.wall_thickness / 2 + FRAME_PROUD
     low_len = _q(float(rng.uniform(1.0, seg.length - 1.8)))
     if rng.random() < 0.5:  # low wall at the segment's start, the way through at its end
         low, way = (seg.a, _q(seg.a + low_len)), (_q(seg.a + low_len), seg.b)

@@ -130,10 +130,12 @@ def kettle(k: Kit, cu: float, cv: float) -> int:
 def jars(k: Kit, u0: float, u1: float, v: float, z: float, name: str = "jar") -> int:
     """A row of jars and tins on a shelf at height z (u from u0 to u1, centred at depth v)."""
     iid = k.new("objects", ("white", "cream", "silver", "green", "red", "yellow"), "plain", name)
-    u = u0 + 0.06
-    while u < u1 - 0.06:
+    u = u0 + 0.02
+    while True:
         r = float(k.rng.uniform(0.035, 0.055))
         h = float(k.rng.uniform(0.1, 0.22))
+        if u + 2 * r > u1 - 0.02:
+            break
         cylinder(k, iid, u + r, v, r, z, z + h, _pick(k, BRIGHT), 12)
         cylinder(k, iid, u + r, v, r * 0.9, z + h, z + h + 0.02, "white", 12)
         u += 2 * r + 0.02

@@ -111,11 +111,12 @@ def _glass_zones(o: Opening, room_is_low: bool, face: float) -> tuple[Rect, Rect
 
 
 def _join_on_cell(j: Join, cell: Rect) -> bool:
-    m = 0.5 * (j.clear[0] + j.clear[1])
+    """True when the join's clear stretch runs along a side of `cell` (for more than 0.1 m)."""
     s = j.segment
+    a, b = j.clear
     if s.axis == "x":
-        return s.line in (cell.y0, cell.y1) and cell.x0 < m < cell.x1
-    return s.line in (cell.x0, cell.x1) and cell.y0 < m < cell.y1
+        return s.line in (cell.y0, cell.y1) and min(b, cell.x1) - max(a, cell.x0) > 0.1
+    return s.line in (cell.x0, cell.x1) and min(b, cell.y1) - max(a, cell.y0) > 0.1
 
 
 def _covers_side(j: Join, cell: Rect) -> bool:

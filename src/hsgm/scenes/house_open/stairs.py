@@ -180,7 +180,7 @@ def build_open_stairs(canvas: Canvas, d: StairDesign, z0: float, rooms: tuple[in
         for side in _open_sides(f, d, wall_faces):
             _flight_balustrade(canvas, rail, f, side, z0, d.rise)
     if d.shape == "U":
-        _centre_wall(canvas, steps, d, z0)
+        _centre_wall(canvas, rail, d, z0)
     upper = canvas.instance("railing", upper_room, "black", "plain", "railing")
     _hole_railing(canvas, upper, d, z0 + d.risers * d.rise, upper_faces)
 
@@ -270,7 +270,10 @@ def _free_pieces(p: np.ndarray, q: np.ndarray, a0: np.ndarray, a1: np.ndarray) -
     d = q - p
     length = float(np.linalg.norm(d))
     u = d / length
-    on_line = abs(float(np.cross(u, a0 - p))) < 1e-6 and abs(float(np.cross(u, a1 - p))) < 1e-6
+    def cross(w: np.ndarray) -> float:
+        return float(u[0] * w[1] - u[1] * w[0])
+
+    on_line = abs(cross(a0 - p)) < 1e-6 and abs(cross(a1 - p)) < 1e-6
     if not on_line:
         return [(p, q)]
     s0, s1 = sorted((float(np.dot(a0 - p, u)), float(np.dot(a1 - p, u))))
