@@ -12,6 +12,12 @@ the standard setting, the CPU time per episode (this process and its descendants
 workers) and the speedup bound the CPU time at concurrency 1 implies on this machine's cores:
 cores x (wall per episode at C = 1) / (CPU per episode). The machine's busy cores and load
 averages are reported beside each measurement (the machine may be shared).
+
+`cpu_ms_per_step` splits the CPU time of an environment step at concurrency 1: `render` is the
+CPU of every thread of the Embree renderer (counted by the renderers themselves), `map` the map
+update (modules IS + PU), `decision` the waypoints, BEV and path planning (WG + BR + PP; wall
+time, which at concurrency 1 is CPU time: these modules are single-threaded numpy), `other`
+the rest of the process's CPU (VLM client and the simulated server, Env stepping, Python).
 """
 
 from __future__ import annotations
@@ -35,6 +41,7 @@ from hsgm.eval.runner import RunConfig, run_evaluation
 from hsgm.planning.mock_server import MockVLMServer, is_decomposition_request, simulated_vlm_responder
 from hsgm.planning.vlm import VLMSettings
 from hsgm.sim.env import EnvConfig
+from hsgm.sim.renderer import PROCESS_BVH_CACHE
 
 ActionSpace = Literal["vlnce", "polar"]
 STANDARD_ACTION_SPACE: ActionSpace = "vlnce"  # the standard setting of the benchmark (issue 7)
@@ -208,15 +215,40 @@ def bench_eval(dataset: str = "synth-r2r/val_unseen", latency_s: float = STANDAR
         settings = EpisodeSettings(planner="vlm", vlm=vlm, agent=agent, env=env, save_images=False,
                                    scenes_dir=scenes_dir)
         run_1 = RunConfig(limit=episodes_c1, progress=False)
+        render0 = PROCESS_BVH_CACHE.stats.snapshot()
         c1 = measure(dataset, settings, run_1, Path(tmp) / "c1", responder)
+        render1 = PROCESS_BVH_CACHE.stats.snapshot()
+        per_step = cpu_per_step(Path(tmp) / "c1", c1, render1["cpu_s"] - render0["cpu_s"],
+                                int(render1["renders"] - render0["renders"]))
         run_n = RunConfig(limit=episodes_cn, workers=workers, concurrency=max(1, concurrency // workers),
                           progress=False)
         cn = measure(dataset, settings, run_n, Path(tmp) / "cn", responder)
-    return _report(dataset, latency_s, env, concurrency, c1, run_1, cn, run_n)
+    return _report(dataset, latency_s, env, concurrency, c1, run_1, cn, run_n, per_step)
+
+
+def cpu_per_step(out: Path, phase: Phase, render_cpu_s: float, renders: int) -> dict[str, Any]:
+    """CPU ms per environment step of a run at concurrency 1 in this process: render, map, decision, other."""
+    records = [json.loads(line) for line in (out / "episodes.jsonl").read_text().splitlines()]
+    steps = sum(int(r["steps"]) for r in records)
+    if steps == 0:
+        return {"steps": 0}
+
+    def module_ms(*keys: str) -> float:
+        return sum(float(r["timings_ms"][k][0]) for r in records for k in keys if k in r.get("timings_ms", {}))
+
+    total = phase.cpu_s * 1e3 / steps
+    render = render_cpu_s * 1e3 / steps
+    map_ms = module_ms("IS", "PU") / steps
+    decision = module_ms("WG", "BR", "PP") / steps
+    return {
+        "steps": steps, "renders": renders,
+        "total": round(total, 1), "render": round(render, 1), "map": round(map_ms, 1),
+        "decision": round(decision, 1), "other": round(total - render - map_ms - decision, 1),
+    }
 
 
 def _report(dataset: str, latency_s: float, env: EnvConfig, concurrency: int, c1: Phase, run_1: RunConfig,
-            cn: Phase, run_n: RunConfig) -> dict[str, Any]:
+            cn: Phase, run_n: RunConfig, per_step: dict[str, Any] | None = None) -> dict[str, Any]:
     cores = usable_cores()
     n1 = max(1, int(c1.summary["episodes"]))
     bound = cores * (c1.wall_s / n1) / (c1.cpu_s / n1) if c1.cpu_s > 0 else None
@@ -231,6 +263,9 @@ def _report(dataset: str, latency_s: float, env: EnvConfig, concurrency: int, c1
         "concurrency": concurrency, "eph_c1": round(eph_1, 1), f"eph_c{concurrency}": round(eph_n, 1),
         "speedup": round(eph_n / eph_1, 2) if eph_1 else None,
         "speedup_bound_cpu": round(bound, 2) if bound else None,
+        "speedup_over_bound": round(eph_n / eph_1 / bound, 3) if bound and eph_1 else None,
+        "cpu_ms_per_step": per_step or {},
+        "workers": run_n.workers,
         "c1": c1.info(run_1),
         f"c{concurrency}": cn.info(run_n),
     }
