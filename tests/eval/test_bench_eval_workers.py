@@ -5,19 +5,24 @@ from __future__ import annotations
 import json
 import os
 import threading
-import time
 from collections import Counter
+from dataclasses import dataclass
 from itertools import count
-from pathlib import Path
 from typing import Any
 
 import numpy as np
+import pytest
 
 from hsgm.eval.episode import EpisodeSettings
 from hsgm.eval.ray_runner import _Dispatch
 from hsgm.eval.records import EpisodeRecord
 from hsgm.eval.runner import RunConfig, run_evaluation
-from hsgm.planning.mock_server import MockVLMServer, simulated_vlm_responder
+from hsgm.planning.mock_server import (
+    MockVLMServer,
+    instruction_of,
+    is_decomposition_request,
+    simulated_vlm_responder,
+)
 from hsgm.planning.vlm import VLMSettings
 from hsgm.sim.env import EnvConfig
 from hsgm.types import Episode
@@ -121,71 +126,104 @@ def test_when_every_worker_died_the_rest_are_recorded_as_failures() -> None:
     assert "every Ray worker died" in str(out[-1]["error"])
 
 
-class PeakResponder:
-    """The simulated VLM taking `hold_s` per answer, counting answers in progress at once."""
+class GatedResponder:
+    """The simulated VLM holding every answer until `open()`; counts the requests held, and
+    the decomposition requests (one per episode start) per instruction."""
 
-    def __init__(self, hold_s: float) -> None:
-        self.hold_s, self.now, self.peak = hold_s, 0, 0
-        self._lock = threading.Lock()
+    def __init__(self) -> None:
+        self.waiting = 0
+        self.starts: Counter[str] = Counter()
+        self._cond = threading.Condition()
+        self._open = threading.Event()
 
     def __call__(self, body: dict[str, Any]) -> str:
-        with self._lock:
-            self.now += 1
-            self.peak = max(self.peak, self.now)
-        time.sleep(self.hold_s)
-        with self._lock:
-            self.now -= 1
+        with self._cond:
+            if is_decomposition_request(body):
+                self.starts[instruction_of(body) or ""] += 1
+            self.waiting += 1
+            self._cond.notify_all()
+        self._open.wait()
+        with self._cond:
+            self.waiting -= 1
         return simulated_vlm_responder(body)
 
+    def wait_until_waiting(self, n: int, guard_s: float) -> int:
+        """Block until `n` answers are held at once (or `guard_s` passed: a hang guard); how many are."""
+        with self._cond:
+            self._cond.wait_for(lambda: self.waiting >= n, timeout=guard_s)
+            return self.waiting
 
-def test_two_ray_workers_run_several_episodes_each_at_once(tmp_path: Path) -> None:
-    scenes, data = write_tiny_dataset(tmp_path, n=4)
-    responder = PeakResponder(hold_s=1.0)
-    os.environ.setdefault("HSGM_TEST_KEY", "not-a-key")
-    with MockVLMServer(responder=responder, keep_bodies=False) as srv:
-        vlm = VLMSettings(base_url=srv.base_url, model="mock-vlm", api_key_env="HSGM_TEST_KEY", backoff_s=0.1)
-        settings = EpisodeSettings(planner="vlm", vlm=vlm, scenes_dir=scenes, save_images=False,
-                                   env=EnvConfig(max_steps=12))
-        summary = run_evaluation(str(data), settings, RunConfig(workers=2, concurrency=2, progress=False),
-                                 tmp_path / "run")
-    recs = [json.loads(x) for x in (tmp_path / "run/episodes.jsonl").read_text().splitlines()]
-    assert sorted(r["episode_id"] for r in recs) == ["0", "1", "2", "3"]
-    assert summary["failures"] == 0 and all(r["steps"] == 12 or r["stopped"] for r in recs)
-    assert responder.peak >= 3  # more episodes waiting on the VLM at once than there are processes
+    def open(self) -> None:
+        self._open.set()
 
 
-def _kill_one_worker_once_busy(responder: PeakResponder, killed: list[int]) -> None:
+@dataclass
+class KilledRun:
+    """A two-worker Ray run of four episodes in which one worker was SIGKILLed mid-episode."""
+
+    records: list[EpisodeRecord]
+    summary: dict[str, Any]
+    waiting_at_kill: int  # VLM answers held when the worker was killed
+    killed: list[int]  # pids
+    starts: Counter[str]  # episode starts (decomposition requests) per instruction
+
+
+def _kill_one_worker_while_every_episode_waits(gate: GatedResponder, held: list[int], killed: list[int]) -> None:
+    """Once all four episodes wait on the VLM (two in each worker), SIGKILL one worker, then answer."""
     import psutil
 
-    deadline = time.time() + 120
-    while time.time() < deadline and responder.peak < 2:
-        time.sleep(0.05)
-    while time.time() < deadline and not killed:
+    try:
+        held.append(gate.wait_until_waiting(4, guard_s=300.0))
+        if held[0] < 4:
+            return
         for proc in psutil.Process().children(recursive=True):
             try:
                 if "EpisodeWorker" in " ".join(proc.cmdline()):
                     proc.kill()  # SIGKILL
+                    proc.wait(timeout=60)
                     killed.append(proc.pid)
                     return
             except psutil.Error:
                 continue
-        time.sleep(0.1)
+    finally:
+        gate.open()
 
 
-def test_a_killed_worker_is_restarted_and_its_episodes_run_again(tmp_path: Path) -> None:
-    scenes, data = write_tiny_dataset(tmp_path, n=4)
-    responder, killed = PeakResponder(hold_s=0.5), list[int]()
+@pytest.fixture(scope="module")
+def killed_run(tmp_path_factory: pytest.TempPathFactory) -> KilledRun:
+    """One Ray run for both tests below (starting Ray is the expensive part)."""
+    root = tmp_path_factory.mktemp("ray_workers")
+    scenes, data = write_tiny_dataset(root, n=4)
+    gate, held, killed = GatedResponder(), list[int](), list[int]()
     os.environ.setdefault("HSGM_TEST_KEY", "not-a-key")
-    with MockVLMServer(responder=responder, keep_bodies=False) as srv:
+    with MockVLMServer(responder=gate, keep_bodies=False) as srv:
         vlm = VLMSettings(base_url=srv.base_url, model="mock-vlm", api_key_env="HSGM_TEST_KEY", backoff_s=0.1)
         settings = EpisodeSettings(planner="vlm", vlm=vlm, scenes_dir=scenes, save_images=False,
-                                   env=EnvConfig(max_steps=12))
-        killer = threading.Thread(target=_kill_one_worker_once_busy, args=(responder, killed), daemon=True)
+                                   env=EnvConfig(max_steps=6))
+        killer = threading.Thread(target=_kill_one_worker_while_every_episode_waits, args=(gate, held, killed),
+                                  daemon=True)
         killer.start()
-        summary = run_evaluation(str(data), settings, RunConfig(workers=2, concurrency=2, progress=False),
-                                 tmp_path / "run")
-        killer.join(timeout=5)
-    assert killed, "no Ray worker process was found to kill"
-    recs = [json.loads(x) for x in (tmp_path / "run/episodes.jsonl").read_text().splitlines()]
-    assert sorted(r["episode_id"] for r in recs) == ["0", "1", "2", "3"]  # each exactly once
-    assert summary["failures"] == 0  # the killed worker's episodes ran again on its restart
+        try:
+            summary = run_evaluation(str(data), settings, RunConfig(workers=2, concurrency=2, progress=False),
+                                     root / "run")
+        finally:
+            gate.open()
+            killer.join(timeout=60)
+    records = [json.loads(x) for x in (root / "run/episodes.jsonl").read_text().splitlines()]
+    return KilledRun(records, summary, held[0] if held else 0, killed, gate.starts)
+
+
+@pytest.mark.slow
+def test_two_ray_workers_run_several_episodes_each_at_once(killed_run: KilledRun) -> None:
+    # four episodes waited on the VLM at the same time: more than there are worker processes
+    assert killed_run.waiting_at_kill == 4
+    assert all(r["steps"] == 6 or r["stopped"] for r in killed_run.records)
+
+
+@pytest.mark.slow
+def test_a_killed_worker_is_restarted_and_its_episodes_run_again(killed_run: KilledRun) -> None:
+    assert killed_run.killed, "no Ray worker process was found to kill"
+    assert sorted(r["episode_id"] for r in killed_run.records) == ["0", "1", "2", "3"]  # each exactly once
+    assert killed_run.summary["failures"] == 0
+    # the killed worker's two episodes started again on its restart; the other two started once
+    assert sorted(killed_run.starts.values()) == [1, 1, 2, 2]
