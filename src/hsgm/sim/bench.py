@@ -4,7 +4,8 @@ Rendering is measured for both backends in the same run, interleaved (one call o
 turn), so a busy machine slows them alike and their ratios stay fair: the Embree renderer with
 every usable core, with 1 and with 2 threads, and Open3D's path (the renderer before issue 18).
 `*_cores_used` is the process's CPU time over wall time during those calls: below the thread
-count, the machine's other work took the cores.
+count, the machine's other work took the cores; `*_cpu_ms` is that CPU time (on a busy machine
+the fairer comparison: equal CPU for 1 and 2 threads means the work splits without overhead).
 """
 
 from __future__ import annotations
@@ -34,12 +35,14 @@ def _median_ms(fn: Callable[[], object], repeats: int) -> float:
     return float(np.median(times) * 1e3)
 
 
-def _interleaved(fns: dict[str, Callable[[], object]], repeats: int) -> dict[str, tuple[float, float]]:
-    """Per name: median wall ms and median process CPU / wall of its calls, calls taken in turn."""
+def _interleaved(fns: dict[str, Callable[[], object]], repeats: int) -> dict[str, tuple[float, float, float]]:
+    """Per name: median wall ms, median process CPU / wall and median process CPU ms of its calls,
+    calls taken in turn."""
     for fn in fns.values():
         fn()  # warm-up
     wall: dict[str, list[float]] = {k: [] for k in fns}
     cores: dict[str, list[float]] = {k: [] for k in fns}
+    cpu: dict[str, list[float]] = {k: [] for k in fns}
     for _ in range(repeats):
         for name, fn in fns.items():
             t0, c0 = time.perf_counter(), time.process_time()
@@ -47,7 +50,9 @@ def _interleaved(fns: dict[str, Callable[[], object]], repeats: int) -> dict[str
             dt, dc = time.perf_counter() - t0, time.process_time() - c0
             wall[name].append(dt)
             cores[name].append(dc / dt if dt > 0 else 0.0)
-    return {k: (float(np.median(wall[k]) * 1e3), float(np.median(cores[k]))) for k in fns}
+            cpu[name].append(dc)
+    return {k: (float(np.median(wall[k]) * 1e3), float(np.median(cores[k])), float(np.median(cpu[k]) * 1e3))
+            for k in fns}
 
 
 def bench_render(scene: Scene, pose: Pose, repeats: int) -> dict[str, Any]:
@@ -82,6 +87,9 @@ def bench_render(scene: Scene, pose: Pose, repeats: int) -> dict[str, Any]:
         "threads_2_speedup": round(t["threads_1"][0] / t["threads_2"][0], 3),
         "render_threads_1_cores_used": round(t["threads_1"][1], 2),
         "render_threads_2_cores_used": round(t["threads_2"][1], 2),
+        "render_threads_1_cpu_ms": round(t["threads_1"][2], 2),
+        "render_threads_2_cpu_ms": round(t["threads_2"][2], 2),
+        "open3d_render_cpu_ms": round(t["open3d"][2], 2),
         "bvh_build_ms": round(float(np.median(bvh_ms)), 2),
         "scene_geometry_ms": round(float(np.median(geometry_ms)), 2),
         "open3d_renderer_build_ms": round(open3d_build_ms, 2),
