@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import re
+import shutil
 import subprocess
 from pathlib import Path
 
@@ -14,17 +15,40 @@ from hsgm.viz.report import write_report
 
 from .viz_fake_run import FakeRun
 
-CHROMIUM = Path("/usr/bin/chromium")
 FLAGS = ("--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
          "--disable-background-networking", "--disable-component-update", "--disable-sync",
          "--virtual-time-budget=3000", "--run-all-compositor-stages-before-draw")
+MISSING = ("Chromium (`chromium`) not found on {where}: install it with `apt-get install chromium` "
+           "(`make test-system-deps` does); the report's browser tests open pages in it")
 
 
-def _chromium(tmp: Path, url: str, *extra: str) -> subprocess.CompletedProcess[str]:
-    if not CHROMIUM.is_file():
-        pytest.fail(f"{CHROMIUM} is missing: install Debian's chromium (`apt-get install chromium`); "
-                    "the report's browser test needs it")
-    cmd = [str(CHROMIUM), *FLAGS, f"--user-data-dir={tmp / 'profile'}", *extra, url]
+def find_chromium(search_path: str | None = None) -> Path:
+    """The `chromium` executable on `search_path` (default: $PATH); fails the test in one line if absent."""
+    found = shutil.which("chromium", path=search_path)
+    if found is None:
+        pytest.fail(MISSING.format(where="PATH" if search_path is None else search_path), pytrace=False)
+    return Path(found)
+
+
+@pytest.fixture(scope="module")
+def chromium() -> Path:
+    """Checked before any report is built: every browser test fails at setup with the one line above."""
+    return find_chromium()
+
+
+def test_a_missing_chromium_is_named_with_the_install_command(tmp_path: Path) -> None:
+    expected = r"^Chromium \(`chromium`\) not found on .*: install it with `apt-get install chromium`"
+    with pytest.raises(pytest.fail.Exception, match=expected):
+        find_chromium(search_path=str(tmp_path))  # an empty folder as the whole PATH
+    fake = tmp_path / "bin" / "chromium"
+    fake.parent.mkdir()
+    fake.write_text("#!/bin/sh\n")
+    fake.chmod(0o755)
+    assert find_chromium(search_path=str(fake.parent)) == fake
+
+
+def _chromium(tmp: Path, chromium: Path, url: str, *extra: str) -> subprocess.CompletedProcess[str]:
+    cmd = [str(chromium), *FLAGS, f"--user-data-dir={tmp / 'profile'}", *extra, url]
     return subprocess.run(cmd, capture_output=True, text=True, timeout=120, check=False)
 
 
@@ -33,8 +57,8 @@ def report(fake_run: FakeRun) -> Path:
     return write_report(fake_run.run_dir, fake_run.scenes_dir)
 
 
-def _dom(tmp: Path, page: Path, fragment: str = "") -> str:
-    done = _chromium(tmp, page.as_uri() + fragment, "--enable-logging=stderr", "--v=0", "--dump-dom")
+def _dom(tmp: Path, chromium: Path, page: Path, fragment: str = "") -> str:
+    done = _chromium(tmp, chromium, page.as_uri() + fragment, "--enable-logging=stderr", "--v=0", "--dump-dom")
     assert done.returncode == 0, done.stderr[-2000:]
     console = [line for line in done.stderr.splitlines() if ":CONSOLE" in line]
     assert not console, f"{page.name}: console messages: {console}"
@@ -47,8 +71,9 @@ def _errors(dom: str) -> str:
     return found.group(1)
 
 
-def test_index_loads_without_errors_and_sorts(tmp_path: Path, report: Path) -> None:
-    dom = _dom(tmp_path, report, "#sort=ne:desc")
+@pytest.mark.slow
+def test_index_loads_without_errors_and_sorts(tmp_path: Path, chromium: Path, report: Path) -> None:
+    dom = _dom(tmp_path, chromium, report, "#sort=ne:desc")
     assert _errors(dom) == ""
     assert 'data-report-ready="1"' in dom  # the page's script ran to its end
     assert 'data-sorted="ne:desc"' in dom
@@ -57,17 +82,20 @@ def test_index_loads_without_errors_and_sorts(tmp_path: Path, report: Path) -> N
     assert "4 of 4 episodes" in dom
 
 
-def test_episode_pages_load_without_errors(tmp_path: Path, report: Path, fake_run: FakeRun) -> None:
+@pytest.mark.slow
+def test_episode_pages_load_without_errors(tmp_path: Path, chromium: Path, report: Path, fake_run: FakeRun) -> None:
     for name in ("ep-1", "ep-2", "ep-3", "ep-4"):  # images, map, video and the error page
-        dom = _dom(tmp_path, fake_run.run_dir / "episodes" / f"{name}.html")
+        dom = _dom(tmp_path, chromium, fake_run.run_dir / "episodes" / f"{name}.html")
         assert _errors(dom) == "", name
         assert 'data-report-ready="1"' in dom, name
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("page", ["index.html", "episodes/ep-1.html"])
-def test_screenshot_is_not_blank(tmp_path: Path, report: Path, fake_run: FakeRun, page: str) -> None:
+def test_screenshot_is_not_blank(tmp_path: Path, chromium: Path, report: Path, fake_run: FakeRun, page: str) -> None:
     shot = tmp_path / "shot.png"
-    done = _chromium(tmp_path, (fake_run.run_dir / page).as_uri(), f"--screenshot={shot}", "--window-size=1280,900")
+    url = (fake_run.run_dir / page).as_uri()
+    done = _chromium(tmp_path, chromium, url, f"--screenshot={shot}", "--window-size=1280,900")
     assert done.returncode == 0 and shot.is_file(), done.stderr[-2000:]
     pixels = np.asarray(Image.open(shot).convert("L"), dtype=np.float64)
     assert pixels.shape == (900, 1280)
