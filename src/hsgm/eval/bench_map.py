@@ -6,6 +6,10 @@ modules in order: IS (ground-truth segmentation, 3 views), PU (geometric +
 semantic + floor update), WG (global graph update + local waypoints), BR (BEV +
 front overlay), PP (one A* query on G). Medians in ms; the map's memory after
 500 steps in MB.
+
+`largest_two_floor(style)` names the built-in two-floor house of a style (spine /
+open) with the most triangles; `compare` runs several scenes in one process and
+checks the targets of issue 18 on each.
 """
 
 from __future__ import annotations
@@ -18,6 +22,7 @@ import numpy as np
 from hsgm.agent.views import nav_points_in_views
 from hsgm.control.astar import astar
 from hsgm.datasets.gt import follow
+from hsgm.errors import SceneError
 from hsgm.mapping.bev import rasterize_bev
 from hsgm.mapping.decision_config import DecisionConfig
 from hsgm.mapping.history import History
@@ -31,6 +36,44 @@ from hsgm.sim.motion import apply_vlnce
 from hsgm.sim.navmesh import NavMesh
 from hsgm.sim.renderer import Renderer
 from hsgm.types import Observation, Pose, VlnceAction
+
+TARGETS_MS = {"pu_ms": 50.0, "wg_ms": 40.0, "br_ms": 25.0, "pp_ms": 3.0}  # per-step medians (issue 18)
+TARGET_MAP_MB = 300.0  # map memory after 500 steps (issue 18)
+STYLES = ("spine", "open")
+
+
+def largest_two_floor(style: str) -> str:
+    """`house:<i>` / `open:<i>` of the built-in two-floor house of `style` with the most triangles
+    (houses are generated and cached on first use)."""
+    from hsgm.scenes import builtin
+
+    if style not in STYLES:
+        raise SceneError(f"unknown house style {style!r}; give one of {', '.join(STYLES)}")
+    houses, load, prefix = (
+        (builtin.BUILTIN_HOUSES, builtin.builtin_house, "house")
+        if style == "spine"
+        else (builtin.BUILTIN_OPEN_HOUSES, builtin.builtin_open_house, "open")
+    )
+    two_floor = [i for i, (_, floors) in enumerate(houses) if floors == 2]
+    return f"{prefix}:{max(two_floor, key=lambda i: len(load(i).faces))}"
+
+
+def meets_targets(result: dict[str, Any]) -> dict[str, bool]:
+    """Which of issue 18's targets one `bench_map` result meets (memory: False unless 500 steps were mapped)."""
+    out = {key: bool(result[key] <= limit) for key, limit in TARGETS_MS.items()}
+    mb = result.get("map_mb_after_500_steps")
+    out["map_mb_after_500_steps"] = mb is not None and result["steps_mapped"] >= 500 and mb <= TARGET_MAP_MB
+    return out
+
+
+def compare(scenes: dict[str, Scene], steps: int = 120, memory_steps: int = 500, seed: int = 0) -> dict[str, Any]:
+    """`bench_map` on each named scene in turn (one process, one machine state) and the targets met."""
+    results = {name: bench_map(scene, steps, memory_steps, seed) for name, scene in scenes.items()}
+    return {
+        "targets": {**TARGETS_MS, "map_mb_after_500_steps": TARGET_MAP_MB},
+        "scenes": results,
+        "meets": {name: meets_targets(r) for name, r in results.items()},
+    }
 
 
 def record_trajectory(scene: Scene, navmesh: NavMesh, min_steps: int, seed: int = 0) -> list[Pose]:
