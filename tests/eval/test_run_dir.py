@@ -63,6 +63,10 @@ def test_a_stale_lock_of_a_dead_pid_is_taken_over_with_a_warning(tmp_path: Path,
     with caplog.at_level(logging.WARNING, logger="hsgm"), RunLock(tmp_path) as lock:
         assert json.loads(lock.path.read_text())["pid"] == os.getpid()
     assert f"taking over the stale lock of PID {pid}" in caplog.text
+    (tmp_path / LOCK_FILE).write_text('{"pid": 12')  # its writer died mid-write
+    with caplog.at_level(logging.WARNING, logger="hsgm"), RunLock(tmp_path):
+        pass
+    assert "taking over an unreadable lock file" in caplog.text and not (tmp_path / LOCK_FILE).exists()
 
 
 def test_a_lock_of_a_live_pid_or_of_another_host_is_not_taken_over(tmp_path: Path) -> None:

@@ -97,20 +97,27 @@ class RunLock:
                 holder = _read_holder(fd)
                 os.close(fd)
                 raise RunDirBusyError(f"{self.run_dir} is in use by another run ({_describe(holder)}); "
-                                   "wait for it to end or choose another --out") from None
+                                      "wait for it to end or choose another --out") from None
+            except OSError as exc:  # a file system without locks
+                os.close(fd)
+                raise ConfigError(f"--out {self.run_dir}: cannot be locked ({exc.strerror}); choose an --out on a "
+                                  "file system with file locks") from exc
             if _same_file(fd, self.path):
                 return fd
             os.close(fd)
 
     def _take_over(self, holder: Mapping[str, Any]) -> None:
         """The lock file of a run that no longer holds it: take it over if its process is gone."""
+        if not holder:
+            _log.warning("hsgm: %s: taking over an unreadable lock file", self.run_dir)
+            return
         pid, host = holder.get("pid"), holder.get("host")
-        if host == socket.gethostname() and isinstance(pid, int) and pid != os.getpid() and _alive(pid):
-            raise RunDirBusyError(f"{self.path} names {_describe(holder)}, which is still running; "
-                               f"if that is no hsgm run, delete {self.path}, else choose another --out")
         if host != socket.gethostname():
             raise RunDirBusyError(f"{self.path} names {_describe(holder)}, on another machine; "
-                               f"if that run has ended, delete {self.path}, else choose another --out")
+                                  f"if that run has ended, delete {self.path}, else choose another --out")
+        if isinstance(pid, int) and pid != os.getpid() and _alive(pid):
+            raise RunDirBusyError(f"{self.path} names {_describe(holder)}, which is still running; "
+                                  f"if that is no hsgm run, delete {self.path}, else choose another --out")
         _log.warning("hsgm: %s: taking over the stale lock of %s (that process has ended)", self.run_dir,
                      _describe(holder))
 
