@@ -22,6 +22,10 @@ class ScriptedPlanner:
     def __init__(self, script: list[PlannerAction | None]) -> None:
         self.script = list(script)
         self.contexts: list[DecisionContext] = []
+        self.tasks: list[AgentTask] = []  # one per reset
+
+    def reset(self, task: AgentTask) -> None:
+        self.tasks.append(task)
 
     def decompose(self, instruction: str) -> list[Subtask]:
         return [Subtask("walk into the kitchen", span=(0, 21)), Subtask("stop at the fridge", span=(26, 44))]
@@ -64,6 +68,7 @@ def test_stop_completes_subtasks_and_the_last_needs_two(house: tuple[object, Nav
     agent.reset(AgentTask("Walk into the kitchen and stop at the fridge.", max_steps=300))
     actions = _run(agent, env, 40)
     assert [c.step for c in planner.contexts] == [0, 0, 6, 6] and planner.contexts[0].max_steps == 300
+    assert [t.max_steps for t in planner.tasks] == [300]  # the agent's reset reset the planner once
     # step 0: STOP ends subtask 1 (P1 recorded), then LEFT on subtask 2 queues 6 x 15 deg turns
     assert agent.records[0].decisions[0].subtask_index == 0 and agent.records[0].decisions[1].subtask_index == 1
     assert actions[:6] == [VlnceAction.TURN_LEFT] * 6

@@ -18,6 +18,10 @@ class _Recorder:
 
     def __init__(self) -> None:
         self.contexts: list[DecisionContext] = []
+        self.tasks: list[AgentTask] = []  # one per reset
+
+    def reset(self, task: AgentTask) -> None:
+        self.tasks.append(task)
 
     def decompose(self, instruction: str) -> list[Subtask]:
         return [Subtask(instruction, span=(0, len(instruction)))]

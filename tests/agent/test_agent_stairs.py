@@ -7,6 +7,7 @@ import numpy as np
 from hsgm.agent import AgentConfig, AgentTask, HSGMAgent
 from hsgm.perception.ground_truth import GroundTruthSegmenter
 from hsgm.planning.factory import make_planner
+from hsgm.planning.oracle import PrivilegedInfo
 from hsgm.scenes import samples
 from hsgm.sim.env import NavEnv
 from hsgm.types import Action, Pose, VlnceAction
@@ -21,8 +22,9 @@ def _drive(start: Pose, goal: np.ndarray, text: str) -> tuple[HSGMAgent, NavEnv,
     env = NavEnv(scene)
     env.reset(options={"pose": start})
     reference = env.navmesh.shortest_path(env.pose.position, goal)
-    agent = HSGMAgent(AgentConfig(), make_planner("oracle"), GroundTruthSegmenter(scene.instances))
-    agent.reset(AgentTask(text, reference_path=reference, goal_position=goal))
+    privileged = PrivilegedInfo("stairs", goal_position=goal, reference_path=reference)
+    agent = HSGMAgent(AgentConfig(), make_planner("oracle", privileged=privileged), GroundTruthSegmenter(scene.instances))
+    agent.reset(AgentTask(text, episode_id="stairs"))
     action = None
     for _ in range(250):
         action = agent.act(env.typed_observation())

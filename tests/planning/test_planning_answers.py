@@ -69,7 +69,7 @@ def test_waypoint_action_needs_an_id() -> None:
 def test_factory_by_name() -> None:
     assert isinstance(make_planner("heuristic"), HeuristicPlanner)
     assert isinstance(make_planner("oracle"), OraclePlanner)
-    vlm = make_planner("vlm", settings=VLMSettings(base_url="http://127.0.0.1:9/v1"), api_key="k")
+    vlm = make_planner("vlm", config=VLMSettings(base_url="http://127.0.0.1:9/v1"), api_key="k")
     assert isinstance(vlm, VLMPlanner)
     with pytest.raises(ConfigError, match="heuristic, oracle, vlm"):
         make_planner("gpt")

@@ -12,13 +12,13 @@ on habitat-sim or a robot. World frame z-up, metres, radians.
 from __future__ import annotations
 
 import time
-from collections.abc import Callable, Iterator
+from collections.abc import Iterator
 from contextlib import contextmanager
-from dataclasses import dataclass, replace
+from dataclasses import replace
 
 import numpy as np
 
-from hsgm.agent.config import OBJECTNAV_TEMPLATE, AgentConfig
+from hsgm.agent.config import AgentConfig
 from hsgm.agent.records import DecisionRecord, StepRecord
 from hsgm.agent.views import nav_points_in_views
 from hsgm.control.follower import FollowStatus, PathFollower
@@ -39,39 +39,16 @@ from hsgm.planning.context import (
     RIGHT,
     STOP,
     ActionKind,
+    AgentTask,
     Decision,
     DecisionContext,
     DecisionImages,
     HistoryEntry,
     Planner,
     PlannerAction,
-    TaskKind,
 )
 from hsgm.planning.subtasks import StopOutcome, Subtask, SubtaskTracker
 from hsgm.types import Action, FloatArray, InstanceMask, Observation, PolarAction, Pose, VlnceAction
-
-
-@dataclass(frozen=True)
-class AgentTask:
-    """What an episode asks. `reference_path` / `goal_position` / `goal_distance` are given to the
-    oracle planner only."""
-
-    instruction: str
-    kind: TaskKind = "vln"
-    object_goal: str | None = None
-    language: str = "en-US"
-    episode_id: str = ""
-    reference_path: FloatArray | None = None
-    goal_position: FloatArray | None = None
-    goal_radius: float = 3.0
-    goal_distance: Callable[[FloatArray], FloatArray] | None = None  # the simulator's geodesic to the goal (oracle)
-    max_steps: int | None = None  # the episode's step cap, when the evaluator has one (planners may budget by it)
-
-    @staticmethod
-    def objectnav(category: str, **kwargs: object) -> AgentTask:
-        """The paper's ObjectNav template instruction for `category`."""
-        text = OBJECTNAV_TEMPLATE.format(object=category.replace("_", " "))
-        return AgentTask(text, kind="objectnav", object_goal=category, **kwargs)  # type: ignore[arg-type]
 
 
 class HSGMAgent:
@@ -94,6 +71,7 @@ class HSGMAgent:
         """Start an episode: fresh map, graph and history; decompose the instruction (ID)."""
         self.task = task if isinstance(task, AgentTask) else AgentTask(task)
         self._reset_state()
+        self.planner.reset(self.task)
         t0 = time.perf_counter()
         if self.config.subtasks and self.task.kind == "vln":
             self.subtasks = tuple(self.planner.decompose(self.task.instruction))
@@ -358,13 +336,12 @@ class HSGMAgent:
         return DecisionContext(
             instruction=task.instruction, pose=observation.pose, subtask=self.tracker.current,
             subtask_index=self.tracker.index, subtask_count=len(self.subtasks), subtasks=self.subtasks,
-            history=tuple(self._decision_history[-8:]), waypoints=self._waypoints,
+            history=tuple(self._decision_history), waypoints=self._waypoints,
             semantic=self.map.semantic(), floor_index=self.map.active_floor, geometric=layer, images=images,
             task=task.kind,
             object_goal=task.object_goal, language=task.language, trajectory=self.history.trajectory,
             subtask_start=self.tracker.anchor(), subtask_steps=self.tracker.steps_in_subtask,
-            stop_pending=self.tracker.stop_pending, legal=legal, reference_path=task.reference_path,
-            goal_position=task.goal_position, goal_radius=task.goal_radius, goal_distance=task.goal_distance,
+            stop_pending=self.tracker.stop_pending, legal=legal, goal_radius=task.goal_radius,
             episode_id=task.episode_id,
             step=len(self.records), max_steps=task.max_steps,
         )

@@ -11,9 +11,8 @@ from hsgm.mapping.bev import BevChannels, BevConfig
 from hsgm.mapping.config import MapConfig
 from hsgm.mapping.decision_config import DecisionConfig
 from hsgm.mapping.overlay import OverlayConfig
+from hsgm.planning.context import OBJECTNAV_TEMPLATE
 from hsgm.planning.subtasks import TrackerConfig
-
-OBJECTNAV_TEMPLATE = "Navigate to the target object {object} and get as close to it as possible."
 
 
 @dataclass(frozen=True)

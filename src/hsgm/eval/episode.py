@@ -29,7 +29,8 @@ from hsgm.eval.records import DecisionEntry, EpisodeRecord, SubtaskEntry
 from hsgm.eval.scenes import LoadedScene, SceneCache
 from hsgm.geometry.frames import internal_to_habitat
 from hsgm.perception.factory import make_segmenter
-from hsgm.planning.factory import make_planner
+from hsgm.planning.factory import make_planner, planner_spec
+from hsgm.planning.oracle import PrivilegedInfo
 from hsgm.planning.vlm import VLMSettings
 from hsgm.sim.env import EnvConfig, NavEnv
 from hsgm.types import Episode, FloatArray
@@ -114,25 +115,29 @@ def _token_count(episode: Episode, text: str) -> int:
     return sum(1 for t in toks if not (isinstance(t, int) and t == 0))
 
 
-def _task(episode: Episode, goal_targets: FloatArray, settings: EpisodeSettings, loaded: LoadedScene) -> AgentTask:
-    """The agent's task; the oracle also gets the reference path and the goal (it is scored against them)."""
-    oracle = settings.planner == "oracle"
+def _task(episode: Episode, settings: EpisodeSettings) -> AgentTask:
+    """What the episode asks: its instruction (or ObjectNav target), success radius and step cap."""
     extra: dict[str, Any] = {"episode_id": episode.episode_id, "max_steps": settings.env.max_steps}
     if episode.object_category:
-        if oracle and len(goal_targets):
-            best = _objectnav_oracle_goal(loaded, episode, goal_targets)
-            extra |= {"goal_position": best, "reference_path": loaded.navmesh.shortest_path(episode.start_position, best),
-                      "goal_radius": settings.objectnav_success_m, "goal_distance": _geodesic_to(loaded, best)}
-        return AgentTask.objectnav(episode.object_category, **extra)
-    if oracle:
-        reference = episode.gt_locations if episode.gt_locations is not None else episode.reference_path
-        goal = goal_targets[0] if len(goal_targets) else None
-        extra |= {"reference_path": reference, "goal_position": goal,
-                  "goal_distance": None if goal is None else _geodesic_to(loaded, goal)}
+        return AgentTask.objectnav(episode.object_category, goal_radius=settings.objectnav_success_m, **extra)
     text = episode.instruction.text if episode.instruction else ""
     language = episode.instruction.language if episode.instruction else "en-US"
     radius = episode.goals[0].radius if episode.goals else SUCCESS_DISTANCE_M
     return AgentTask(text, kind="vln", language=language, goal_radius=radius, **extra)
+
+
+def _privileged(episode: Episode, goal_targets: FloatArray, loaded: LoadedScene) -> PrivilegedInfo:
+    """What only the simulator knows of the episode (the goal, a path to it, the geodesic), for a
+    planner built with it (the oracle); the ObjectNav goal is the view point `_objectnav_oracle_goal` picks."""
+    if episode.object_category:
+        if not len(goal_targets):
+            return PrivilegedInfo(episode.episode_id)
+        best = _objectnav_oracle_goal(loaded, episode, goal_targets)
+        return PrivilegedInfo(episode.episode_id, best, loaded.navmesh.shortest_path(episode.start_position, best),
+                              _geodesic_to(loaded, best))
+    reference = episode.gt_locations if episode.gt_locations is not None else episode.reference_path
+    goal = goal_targets[0] if len(goal_targets) else None
+    return PrivilegedInfo(episode.episode_id, goal, reference, None if goal is None else _geodesic_to(loaded, goal))
 
 
 def _geodesic_to(loaded: LoadedScene, goal: FloatArray) -> Callable[[FloatArray], FloatArray]:
@@ -172,16 +177,18 @@ def _goal_targets(episode: Episode, dataset: Dataset) -> FloatArray:
     return np.array([g.position for g in episode.goals], dtype=np.float64).reshape(-1, 3)
 
 
-def _build_agent(scene_loaded: LoadedScene, settings: EpisodeSettings) -> HSGMAgent:
+def _build_agent(scene_loaded: LoadedScene, settings: EpisodeSettings,
+                 privileged: Callable[[], PrivilegedInfo]) -> HSGMAgent:
+    """The agent of one episode; `privileged` is called only for a planner built with it (the oracle)."""
     seg_kwargs = dict(settings.segmenter_kwargs)
     if settings.segmenter == "gt":
         seg_kwargs.setdefault("instance_table", scene_loaded.scene.instances)
     segmenter = make_segmenter(settings.segmenter, **seg_kwargs)
+    spec = planner_spec(settings.planner)
     vlm = replace(settings.vlm, cot=settings.agent.cot)
-    planner = make_planner(settings.planner, settings=vlm)
-    config = settings.agent
-    if settings.planner == "oracle":  # one subtask, no language: its step budget means nothing, never backtrack
-        config = replace(config, tracker=replace(config.tracker, retries=0))
+    kwargs: dict[str, Any] = {"config": vlm} if isinstance(vlm, spec.config) else {}
+    planner = make_planner(settings.planner, privileged=privileged() if spec.privileged else None, **kwargs)
+    config = replace(settings.agent, tracker=spec.tracker(settings.agent.tracker))
     return HSGMAgent(config, planner, segmenter)
 
 
@@ -190,8 +197,8 @@ def _run(episode: Episode, dataset: Dataset, settings: EpisodeSettings, loaded: 
     _check_start(episode, dataset, settings, loaded)
     env = NavEnv(loaded.scene, loaded.navmesh, settings.env)
     targets = _goal_targets(episode, dataset)
-    agent = _build_agent(loaded, settings)
-    agent.reset(_task(episode, targets, settings, loaded))
+    agent = _build_agent(loaded, settings, lambda: _privileged(episode, targets, loaded))
+    agent.reset(_task(episode, settings))
     env.reset(options={"episode": episode})
     positions = [env.pose.position.copy()]
     frames: list[str] = []

@@ -1,5 +1,8 @@
-"""What a planner sees at a decision (`DecisionContext`) and what it answers (`Decision`).
+"""What a planner is asked (`AgentTask`), sees at a decision (`DecisionContext`) and answers (`Decision`).
 
+Only what a robot could know: the instruction, its observations and its own map. Nothing
+from the simulator (reference path, goal, geodesic distance) passes through here; the
+oracle gets those from the evaluator through its factory (`hsgm.planning.oracle.PrivilegedInfo`).
 Positions are internal world frame (z up, metres); images are H x W x 3 uint8 sRGB arrays.
 """
 
@@ -7,7 +10,6 @@ from __future__ import annotations
 
 import enum
 import re
-from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Literal, Protocol
 
@@ -21,6 +23,26 @@ from hsgm.types import FloatArray, Pose
 
 TaskKind = Literal["vln", "objectnav"]
 Image = npt.NDArray[np.uint8]
+OBJECTNAV_TEMPLATE = "Navigate to the target object {object} and get as close to it as possible."  # the paper's
+
+
+@dataclass(frozen=True)
+class AgentTask:
+    """What an episode asks the agent and its planner."""
+
+    instruction: str
+    kind: TaskKind = "vln"
+    object_goal: str | None = None  # ObjectNav target category (mpcat40 name)
+    language: str = "en-US"
+    episode_id: str = ""
+    goal_radius: float = 3.0  # success radius of the task (m): VLN-CE 3 m; ObjectNav its success distance
+    max_steps: int | None = None  # the episode's step cap, when the evaluator has one (planners may budget by it)
+
+    @staticmethod
+    def objectnav(category: str, **kwargs: object) -> AgentTask:
+        """The paper's ObjectNav template instruction for `category`."""
+        text = OBJECTNAV_TEMPLATE.format(object=category.replace("_", " "))
+        return AgentTask(text, kind="objectnav", object_goal=category, **kwargs)  # type: ignore[arg-type]
 
 
 class ActionKind(str, enum.Enum):
@@ -121,10 +143,8 @@ def _empty3() -> FloatArray:
 
 @dataclass(frozen=True)
 class DecisionContext:
-    """Everything a planner may use at one decision (world frame, m, rad).
-
-    `reference_path` / `goal_position` / `goal_distance` are for the oracle only; other
-    planners ignore them.
+    """Everything a planner may use at one decision (world frame, m, rad): the task, the
+    agent's observations and map, its history; nothing from the simulator.
     `legal_actions` defaults to the waypoint ids plus LEFT, RIGHT, AROUND and STOP.
     """
 
@@ -148,10 +168,7 @@ class DecisionContext:
     subtask_steps: int = 0  # agent steps spent in the current subtask
     stop_pending: bool = False  # the final subtask got one STOP that awaits confirmation
     legal: tuple[PlannerAction, ...] = ()
-    reference_path: FloatArray | None = None  # oracle only: (N, 3)
-    goal_position: FloatArray | None = None  # oracle only: (3,)
-    goal_radius: float = 3.0  # oracle only: success radius (m)
-    goal_distance: Callable[[FloatArray], FloatArray] | None = None  # oracle only: (N, 3) -> (N,) geodesic m to the goal
+    goal_radius: float = 3.0  # the task's success radius (m)
     episode_id: str | None = None
     step: int = 0  # agent steps taken so far in the episode
     max_steps: int | None = None  # the episode's step cap, when known
@@ -202,7 +219,10 @@ class Decision:
 
 
 class Planner(Protocol):
-    """A high-level planner: decomposes the instruction once, then decides at each decision step."""
+    """A high-level planner: reset per episode, decomposes the instruction once, then decides at each
+    decision step. Per-episode state lives in the planner's own state object, renewed by `reset`."""
+
+    def reset(self, task: AgentTask) -> None: ...
 
     def decompose(self, instruction: str) -> list[Subtask]: ...
 

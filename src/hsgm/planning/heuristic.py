@@ -30,6 +30,7 @@ from hsgm.planning.context import (
     LEFT,
     RIGHT,
     STOP,
+    AgentTask,
     Decision,
     DecisionContext,
     PlannerAction,
@@ -110,6 +111,22 @@ class _Progress:
     steps: int = 0  # the tracker's step count at the last decision (a drop means a backtrack)
 
 
+@dataclass
+class _EpisodeState:
+    """What the planner remembers within one episode (world frame, m); `reset` starts afresh."""
+
+    goal_watch: StallWatch  # decisions without getting closer to the final landmark (keyed by its id)
+    started: bool = False  # the episode's first VLN decision has set `start`
+    start: FloatArray = field(default_factory=lambda: np.zeros(3))  # where the episode began
+    start_floor: int = 0  # the active floor index at the episode's first decision
+    progress: _Progress | None = None  # within the in-progress subtask
+    floor_decisions: dict[int, int] = field(default_factory=dict)  # ObjectNav: decisions per floor index
+    faced: int = -1  # the goal id the agent last turned to face
+    feet: dict[tuple[int, float], FloatArray] = field(default_factory=dict)  # (floor, sign): a flight's first treads
+    failed: FailedChoices = field(default_factory=FailedChoices)  # waypoints the follower could not reach
+    arrival: FloatArray | None = None  # where the agent first stood off the start floor (VLN)
+
+
 class HeuristicPlanner:
     """Rule-based planner implementing the `Planner` protocol (English instructions only)."""
 
@@ -117,22 +134,21 @@ class HeuristicPlanner:
 
     def __init__(self, config: HeuristicConfig | None = None) -> None:
         self.config = config or HeuristicConfig()
-        self._progress: _Progress | None = None
-        self._episode: tuple[object, ...] | None = None
-        self._start: FloatArray = np.zeros(3)  # where the episode began
-        self._start_floor = 0  # the active floor index at the episode's first decision
+        self._ep = self._new_episode()
+        # read afresh at every decision
         self._frontier_map: FrontierMap | None = None
-        self._goal: FinalGoal | None = None  # the instruction's final landmark, read once per decision
-        self._stairs_at: tuple[int, float] | None = None  # its first stairs directive (`first_stairs`), ditto
-        self._floor_decisions: dict[tuple[object, ...], int] = {}  # ObjectNav: decisions per (episode, floor)
-        self._goal_watch = StallWatch(self.config.improve_m, self.config.goal_patience)  # keyed by goal id
-        self._faced = -1  # the goal id the agent last turned to face
-        self._feet: dict[tuple[int, float], FloatArray] = {}  # (floor, sign): the flight's first treads
-        self._failed = FailedChoices()
-        self._arrival: FloatArray | None = None  # where the agent first stood off the start floor (VLN)
+        self._goal: FinalGoal | None = None  # the instruction's final landmark
+        self._stairs_at: tuple[int, float] | None = None  # its first stairs directive (`first_stairs`)
+
+    def _new_episode(self) -> _EpisodeState:
+        return _EpisodeState(goal_watch=StallWatch(self.config.improve_m, self.config.goal_patience))
+
+    def reset(self, task: AgentTask) -> None:
+        """Forget the previous episode: a new one begins (its first decision sets the start)."""
+        self._ep = self._new_episode()
 
     def decompose(self, instruction: str) -> list[Subtask]:
-        self._progress = None
+        self._ep.progress = None
         return decompose(instruction)
 
     def decide(self, ctx: DecisionContext) -> Decision:
@@ -147,14 +163,14 @@ class HeuristicPlanner:
         subtasks = ctx.subtasks or (ctx.subtask,)
         self._goal = final_goal(subtasks) if ctx.task == "vln" else None
         self._stairs_at = first_stairs(subtasks) if ctx.task == "vln" else None
-        self._failed.observe((ctx.episode_id, ctx.instruction), ctx.trajectory)
+        self._ep.failed.observe((ctx.episode_id, ctx.instruction), ctx.trajectory)
         ctx = self._usable(ctx)
         if ctx.task == "objectnav":
             action, thought = self._objectnav(ctx)
         else:
             action, thought = self._vln(ctx)
         chosen = ctx.waypoint(action.waypoint) if action.waypoint is not None else None
-        self._failed.chose(ctx.trajectory, None if chosen is None else chosen.position)
+        self._ep.failed.chose(ctx.trajectory, None if chosen is None else chosen.position)
         return Decision(
             action=action,
             thought=thought,
@@ -170,10 +186,10 @@ class HeuristicPlanner:
         pos = ctx.waypoint_positions()
         if len(pos) == 0:
             return ctx
-        keep = self._failed.usable(pos)
-        if self._stairs_at is not None and self._episode == (ctx.episode_id, ctx.instruction):
+        keep = self._ep.failed.usable(pos)
+        if self._stairs_at is not None and self._ep.started:
             sign = self._stairs_at[1]
-            if sign * (ctx.pose.position[2] - self._start[2]) >= 0.5 * self.config.floor_change_m:
+            if sign * (ctx.pose.position[2] - self._ep.start[2]) >= 0.5 * self.config.floor_change_m:
                 keep &= sign * (pos[:, 2] - ctx.pose.position[2]) > -self.config.back_down_m
         if keep.all() or not keep.any():
             return ctx
@@ -182,28 +198,24 @@ class HeuristicPlanner:
     # ------------------------------------------------------------------ VLN
     def _state(self, ctx: DecisionContext) -> _Progress:
         key = (ctx.episode_id, ctx.instruction, ctx.subtask_index, ctx.subtask.text)
-        p = self._progress
+        p = self._ep.progress
         if p is None or p.key != key or ctx.subtask_steps < p.steps:
             start = ctx.subtask_start if ctx.subtask_start is not None else ctx.pose.position
             p = _Progress(key, 0, np.asarray(start, dtype=np.float64).copy(), ctx.floor_index)
-            self._progress = p
+            self._ep.progress = p
         p.steps = ctx.subtask_steps
         return p
 
     def _remember_start(self, ctx: DecisionContext) -> None:
         """Keep where (and on which floor) the episode began, for the chain and its exclusions."""
-        episode = (ctx.episode_id, ctx.instruction)
-        if episode != self._episode:
+        ep = self._ep
+        if not ep.started:
             traj = np.asarray(ctx.trajectory, dtype=np.float64).reshape(-1, 3)
             first = ctx.subtask_start if ctx.subtask_index == 0 and ctx.subtask_start is not None else None
             start = first if first is not None else (traj[0] if len(traj) else ctx.pose.position)
-            self._episode = episode
-            self._faced = -1
-            self._goal_watch.reset()
-            self._start = np.asarray(start, dtype=np.float64).copy()
-            self._start_floor = ctx.floor_index
-            self._feet = {}
-            self._arrival = None
+            ep.started = True
+            ep.start = np.asarray(start, dtype=np.float64).copy()
+            ep.start_floor = ctx.floor_index
 
     def _final_instance(self, ctx: DecisionContext) -> tuple[FinalGoal, SemanticInstance] | None:
         """The instruction's final landmark, once the chain of its landmarks is grounded (`chain.py`).
@@ -217,23 +229,23 @@ class HeuristicPlanner:
         goal = self._goal
         if goal is None:
             return None
-        if goal.stairs_until >= 0 and ctx.floor_index == self._start_floor:
+        if goal.stairs_until >= 0 and ctx.floor_index == self._ep.start_floor:
             return None  # the instruction takes the stairs: the goal is not on the start floor
         links = chain_links(ctx.subtasks or (ctx.subtask,), goal.directive)
         instances = ctx.semantic.instances
-        near_start = distances_to_boxes(self._start, instances) < self.config.start_exclude_m
+        near_start = distances_to_boxes(self._ep.start, instances) < self.config.start_exclude_m
         not_goal = frozenset(
             i.id for i, near in zip(instances, near_start, strict=True) if near or not self._on_this_floor(ctx, i)
         )
         elsewhere = self._outside_goal_room(ctx, goal)
         match = match_chain(
-            links, instances, self._start, self._start_floor, self.config.skip_cost_m, not_goal, elsewhere
+            links, instances, self._ep.start, self._ep.start_floor, self.config.skip_cost_m, not_goal, elsewhere
         )
         late = ctx.step >= self.config.late_commit_fraction * self._search_end(ctx)
         if match is None and late:  # a colour name the segmenter's mean colour never matched ("silver" fridge)
             links = tuple(replace(link, colour=None) for link in links)
             match = match_chain(
-                links, instances, self._start, self._start_floor, self.config.skip_cost_m, not_goal, elsewhere
+                links, instances, self._ep.start, self._ep.start_floor, self.config.skip_cost_m, not_goal, elsewhere
             )
         if match is None or match.final is None:
             return None
@@ -273,7 +285,7 @@ class HeuristicPlanner:
         seen = fm is None or bool(fm.sees_box(ctx.pose.position, inst.center, inst.extent, FEET_M)[0])
         if not seen:
             where += " behind a wall"
-        if self._goal_watch.update(inst.id, here) and here <= cfg.final_give_up_m:
+        if self._ep.goal_watch.update(inst.id, here) and here <= cfg.final_give_up_m:
             return STOP, f"{where}: no closer for {cfg.goal_patience} decisions, stopping"
         if ctx.max_steps is not None and ctx.step >= ctx.max_steps - cfg.stop_margin_steps:
             return STOP, f"{where}: the episode's steps run out, stopping here"
@@ -336,9 +348,9 @@ class HeuristicPlanner:
         come from the views: facing it offers waypoints beside it), once per goal; else None."""
         rel = inst.center[:2] - ctx.pose.position[:2]
         bearing = (np.arctan2(rel[1], rel[0]) - ctx.pose.yaw + np.pi) % (2 * np.pi) - np.pi
-        if self._faced == inst.id or abs(bearing) <= np.pi / 4:
+        if self._ep.faced == inst.id or abs(bearing) <= np.pi / 4:
             return None
-        self._faced = inst.id
+        self._ep.faced = inst.id
         if abs(bearing) > 3 * np.pi / 4:
             return AROUND
         return LEFT if bearing > 0 else RIGHT
@@ -372,8 +384,8 @@ class HeuristicPlanner:
         stairs = self._stairs_plan(ctx)
         if stairs is not None:
             return stairs
-        if self._arrival is None and self._stairs_at is not None and self._left_start_floor(ctx):
-            self._arrival = ctx.pose.position.copy()
+        if self._ep.arrival is None and self._stairs_at is not None and self._left_start_floor(ctx):
+            self._ep.arrival = ctx.pose.position.copy()
         p = self._state(ctx)
         p.decisions += 1
         directives = ctx.subtask.directives
@@ -423,20 +435,20 @@ class HeuristicPlanner:
         geo = ctx.geometric
         foot = np.zeros((0, 3)) if geo is None else stair_points_toward(geo, sign, self.config.stair_foot_m)
         if len(foot):
-            self._feet[key] = foot
-        return self._feet.get(key, foot)
+            self._ep.feet[key] = foot
+        return self._ep.feet.get(key, foot)
 
     def _at_stairs_end(self, ctx: DecisionContext) -> bool:
         """The agent took the instruction's stairs and stands within `stairs_end_m` of where it
         stepped off them."""
-        if self._arrival is None or not self._left_start_floor(ctx):
+        if self._ep.arrival is None or not self._left_start_floor(ctx):
             return False
-        return float(np.linalg.norm((ctx.pose.position - self._arrival)[:2])) <= self.config.stairs_end_m
+        return float(np.linalg.norm((ctx.pose.position - self._ep.arrival)[:2])) <= self.config.stairs_end_m
 
     def _left_start_floor(self, ctx: DecisionContext) -> bool:
         """The agent is on another floor (or a storey's height away) than where the episode began."""
-        dz = abs(float(ctx.pose.position[2] - self._start[2]))
-        return ctx.floor_index != self._start_floor or dz >= self.config.floor_change_m
+        dz = abs(float(ctx.pose.position[2] - self._ep.start[2]))
+        return ctx.floor_index != self._ep.start_floor or dz >= self.config.floor_change_m
 
     def _to_stairs(self, ctx: DecisionContext, foot: FloatArray, sign: float) -> tuple[PlannerAction, str]:
         """Along the flight toward `sign` (+1 up, -1 down): on it, the waypoint that rises most;
@@ -624,13 +636,10 @@ class HeuristicPlanner:
         goal = ctx.object_goal.strip().lower().replace(" ", "_")
         category = ground_word(goal.replace("_", " "))[0] or goal
         inst = ground(ctx.semantic, ctx.pose.position, ctx.floor_index, landmark=category)
-        key = (ctx.episode_id, ctx.object_goal, ctx.floor_index)
-        if all(k[:2] != key[:2] for k in self._floor_decisions):
-            self._floor_decisions, self._faced, self._feet = {}, -1, {}  # a new episode
-            self._goal_watch.reset()
-        self._floor_decisions[key] = self._floor_decisions.get(key, 0) + 1
+        key = ctx.floor_index
+        self._ep.floor_decisions[key] = self._ep.floor_decisions.get(key, 0) + 1
         if inst is None or not self._on_this_floor(ctx, inst):
-            if inst is not None or self._floor_decisions[key] > self.config.objectnav_floor_decisions:
+            if inst is not None or self._ep.floor_decisions[key] > self.config.objectnav_floor_decisions:
                 switched = self._take_stairs(ctx)
                 if switched is not None:
                     return switched[0], f"{category} not on this floor: {switched[1]}"
@@ -638,7 +647,7 @@ class HeuristicPlanner:
         here = box_distance(ctx.pose.position, inst)
         if here <= self.config.objectnav_stop_m:
             return STOP, f"{category} #{inst.id} is {here:.2f} m away: stopping"
-        if self._goal_watch.update(inst.id, here) and here <= self.config.objectnav_give_up_m:
+        if self._ep.goal_watch.update(inst.id, here) and here <= self.config.objectnav_give_up_m:
             return STOP, f"{category} #{inst.id} at {here:.2f} m: no closer for a while, stopping"
         pos = ctx.waypoint_positions()
         if len(pos) == 0:

@@ -1,7 +1,8 @@
 """The oracle planner: a diagnostic upper bound of the map + waypoint + control stack.
 
-It picks the local waypoint that best advances toward the goal and STOPs there. When the
-evaluator gives it the simulator's geodesic distance to the goal (`goal_distance`, as
+It picks the local waypoint that best advances toward the goal and STOPs there. It alone is
+handed what only the simulator knows (`PrivilegedInfo`, by the evaluator, through its
+factory). When that holds the simulator's geodesic distance to the goal (`goal_distance`, as
 habitat's shortest-path follower reads the navmesh), that distance scores the waypoints:
 it knows walls and floors. Otherwise it reads the episode's reference path (or goal):
 progress by arc length along the path, penalised by lateral offset, and near the goal the
@@ -12,12 +13,13 @@ straight line only). World frame, metres.
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
 
 from hsgm.errors import PlannerError
-from hsgm.planning.context import AROUND, LEFT, RIGHT, STOP, Decision, DecisionContext, PlannerAction
+from hsgm.planning.context import AROUND, LEFT, RIGHT, STOP, AgentTask, Decision, DecisionContext, PlannerAction
 from hsgm.planning.frontier import frontier_map
 from hsgm.planning.stall import StallWatch
 from hsgm.planning.subtasks import Subtask
@@ -36,6 +38,16 @@ class OracleConfig:
     settle_patience: int = 12  # ...and this many before settling anywhere within `settle_fraction`
     settle_fraction: float = 0.8  # of the success radius (it turns between two waypoints short of the goal)
     near_goal_m: float = 1.5  # this close (straight line) to the goal, the walk to it decides
+
+
+@dataclass(frozen=True)
+class PrivilegedInfo:
+    """What only the simulator knows of one episode (internal frame, m): for the oracle alone."""
+
+    episode_id: str
+    goal_position: FloatArray | None = None  # (3,)
+    reference_path: FloatArray | None = None  # (N, 3), the reference (or ground-truth) path
+    goal_distance: Callable[[FloatArray], FloatArray] | None = None  # (N, 3) -> (N,) geodesic m to the goal
 
 
 def _project(path: FloatArray, points: FloatArray, z_weight: float) -> tuple[FloatArray, FloatArray]:
@@ -59,13 +71,21 @@ def _project(path: FloatArray, points: FloatArray, z_weight: float) -> tuple[Flo
 
 
 class OraclePlanner:
-    """Follows the reference path to the goal; needs `reference_path` or `goal_position`."""
+    """Follows the reference path to the goal; needs the episode's `PrivilegedInfo` (a path or a goal)."""
 
     name = "oracle"
 
-    def __init__(self, config: OracleConfig | None = None) -> None:
+    def __init__(self, config: OracleConfig | None = None, privileged: PrivilegedInfo | None = None) -> None:
         self.config = config or OracleConfig()
+        self.privileged = privileged
         self._watch = StallWatch(self.config.min_progress_m, self.config.patience)  # keyed by episode
+
+    def reset(self, task: AgentTask) -> None:
+        """A new episode: it must be the one the privileged information is about."""
+        if self.privileged is not None and task.episode_id != self.privileged.episode_id:
+            raise PlannerError(f"episode {task.episode_id}: the oracle was built with the privileged information "
+                               f"of episode {self.privileged.episode_id}; build one oracle per episode")
+        self._watch.reset()
 
     def decompose(self, instruction: str) -> list[Subtask]:
         """One subtask: the whole instruction (the oracle needs no language)."""
@@ -81,13 +101,14 @@ class OraclePlanner:
         )
 
     def _path(self, ctx: DecisionContext) -> FloatArray:
-        goal = ctx.goal_position
-        path = ctx.reference_path
+        info = self.privileged
+        goal = None if info is None else info.goal_position
+        path = None if info is None else info.reference_path
         if path is None or len(path) == 0:
             if goal is None:
                 raise PlannerError(
                     f"episode {ctx.episode_id}: the oracle planner needs the episode's reference "
-                    "path or goal position in the DecisionContext (reference_path / goal_position)"
+                    "path or goal position (PrivilegedInfo, given to its factory by the evaluator)"
                 )
             path = np.asarray(goal, dtype=np.float64).reshape(1, 3)
         path = np.asarray(path, dtype=np.float64).reshape(-1, 3)
@@ -109,7 +130,8 @@ class OraclePlanner:
         arc0, lat0 = _project(path, ctx.pose.position, cfg.z_weight)
         here = total - arc0[0] + cfg.lateral_weight * lat0[0]
         pos = ctx.waypoint_positions()
-        geodesic = None if ctx.goal_distance is None else ctx.goal_distance(np.vstack([ctx.pose.position, pos]))
+        distance = None if self.privileged is None else self.privileged.goal_distance
+        geodesic = None if distance is None else distance(np.vstack([ctx.pose.position, pos]))
         if geodesic is not None and np.isfinite(geodesic[0]):
             here = to_goal = float(geodesic[0])
             walk = np.full(len(pos) + 1, np.inf)

@@ -21,7 +21,7 @@ import numpy as np
 
 from hsgm.errors import ConfigError, PlannerError, require
 from hsgm.planning.answers import extract_json, parse_fields
-from hsgm.planning.context import AROUND, Decision, DecisionContext, PlannerAction
+from hsgm.planning.context import AROUND, AgentTask, Decision, DecisionContext, PlannerAction
 from hsgm.planning.decompose import decompose as rule_decompose
 from hsgm.planning.parse import looks_english, parse_directives
 from hsgm.planning.prompts import (
@@ -223,6 +223,9 @@ class VLMPlanner:
         return text, p_tok, c_tok
 
     # ------------------------------------------------------------ decisions
+    def reset(self, task: AgentTask) -> None:
+        """A new episode: the VLM keeps nothing between episodes (its history comes in each context)."""
+
     def decide(self, ctx: DecisionContext) -> Decision:
         """Ask for one action; re-ask on an unusable answer; fall back safely (flagged)."""
         s = self.settings
