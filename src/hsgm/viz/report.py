@@ -20,7 +20,7 @@ from hsgm.eval.summary import MODULES, episode_row
 from hsgm.viz.episode_page import EpisodeAssets, Neighbours, episode_html, outcome_badge
 from hsgm.viz.page import as_float, badge, esc, fmt, html_page, sort_value
 from hsgm.viz.run import Run, load_run, page_stem
-from hsgm.viz.trajectory_map import BackgroundCache, MapConfig, render_maps, write_maps
+from hsgm.viz.trajectory_map import BackgroundCache, TrajectoryMapConfig, render_maps, write_maps
 from hsgm.viz.video import VideoConfig, VideoResult, write_video
 
 _log = logging.getLogger("hsgm")
@@ -34,7 +34,7 @@ class ReportConfig:
 
     video: bool = True  # write a video per episode (from the record's frames)
     maps: bool = True  # draw the top-down maps (loads each scene and its navmesh once)
-    map: MapConfig = field(default_factory=MapConfig)
+    map: TrajectoryMapConfig = field(default_factory=TrajectoryMapConfig)
     video_config: VideoConfig = field(default_factory=VideoConfig)
 
 

@@ -31,7 +31,7 @@ Rgb = tuple[int, int, int]
 
 
 @dataclass(frozen=True)
-class MapConfig:
+class TrajectoryMapConfig:
     """How the maps are drawn."""
 
     resolution_m: float = 0.025  # metres per pixel of the scene's top-down image
@@ -127,7 +127,7 @@ def _subtask_ends(record: Mapping[str, Any]) -> tuple[tuple[int, npt.NDArray[np.
 class BackgroundCache:
     """Scenes, navmeshes and per-floor navigability images, loaded once per report."""
 
-    def __init__(self, config: MapConfig = MapConfig()) -> None:
+    def __init__(self, config: TrajectoryMapConfig = TrajectoryMapConfig()) -> None:
         from hsgm.eval.scenes import SceneCache
 
         self.config = config
@@ -210,7 +210,7 @@ def _scene_maps(geom: EpisodeGeometry, path: Path, cache: BackgroundCache) -> li
     return maps
 
 
-def _blank_map(geom: EpisodeGeometry, config: MapConfig) -> FloorMap:
+def _blank_map(geom: EpisodeGeometry, config: TrajectoryMapConfig) -> FloorMap:
     pts = geom.all_points
     lo = pts[:, :2].min(axis=0) - config.blank_margin_m
     hi = pts[:, :2].max(axis=0) + config.blank_margin_m
@@ -230,7 +230,7 @@ def _blank_map(geom: EpisodeGeometry, config: MapConfig) -> FloorMap:
     return FloorMap(None, _draw(image, geo, geom, config, lambda p: np.ones(len(p), dtype=bool)), "no scene: 1 m grid")
 
 
-def _draw(background: npt.NDArray[np.uint8], geo: Geo, geom: EpisodeGeometry, config: MapConfig,
+def _draw(background: npt.NDArray[np.uint8], geo: Geo, geom: EpisodeGeometry, config: TrajectoryMapConfig,
           on_floor: Any) -> Image.Image:
     """Overlay the goal radius, reference path, agent path and markers; 2x supersampled."""
     h, w = background.shape[:2]
