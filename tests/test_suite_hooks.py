@@ -19,14 +19,19 @@ def _pytest(*args: str, env: dict[str, str] | None = None) -> subprocess.Complet
 
 
 def _marks(module: ModuleType, name: str) -> set[str]:
-    return {m.name for m in getattr(getattr(module, name), "pytestmark", [])}
+    """Marks on a test function, its module's `pytestmark` included."""
+    on_module = getattr(module, "pytestmark", [])
+    on_module = on_module if isinstance(on_module, list) else [on_module]
+    return {m.name for m in [*on_module, *getattr(getattr(module, name), "pytestmark", [])]}
 
 
-def test_ray_and_chromium_tests_are_slow_and_a_plain_run_keeps_them(pytestconfig: pytest.Config) -> None:
+def test_ray_chromium_and_full_split_tests_are_slow_and_a_plain_run_keeps_them(pytestconfig: pytest.Config) -> None:
+    from tests.datasets import test_dataset_builtin as split_tests
     from tests.eval import test_bench_eval_workers as ray_tests
     from tests.viz import test_report_browser as browser_tests
 
     for module, names in (
+        (split_tests, ("test_r2r_split_statistics", "test_rxr_and_objectnav_split_statistics")),
         (ray_tests, ("test_two_ray_workers_run_several_episodes_each_at_once",
                      "test_a_killed_worker_is_restarted_and_its_episodes_run_again")),
         (browser_tests, ("test_index_loads_without_errors_and_sorts", "test_episode_pages_load_without_errors",

@@ -23,6 +23,7 @@ from hsgm.scenes.io import load_scene
 from hsgm.sim.navmesh import NavMesh
 
 runner = CliRunner()
+pytestmark = pytest.mark.slow  # generates the full built-in splits (see the module docstring)
 
 
 @pytest.fixture(scope="module")
