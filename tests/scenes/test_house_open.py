@@ -16,7 +16,7 @@ from hsgm.scenes.names import OBJECT_NAMES, ROOM_WORDS, category_of, words_for
 from hsgm.sim.navmesh import NavMesh
 
 # (seed, floors) chosen to cover every footprint and stair shape (see test_shapes_and_stairs_are_covered)
-HOUSES = ((103, 2), (106, 2), (108, 2), (113, 2), (112, 1), (102, 1))
+HOUSES = ((103, 2), (106, 2), (113, 2), (110, 2), (112, 1), (104, 1))
 AGENT_RADIUS = 0.2
 
 

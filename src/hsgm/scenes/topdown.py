@@ -155,26 +155,38 @@ class _Panel:
         for st in scene.metadata.get("stairs", []) or []:
             if index not in st.get("floors", []):
                 continue
-            fp = np.asarray(st["footprint"], dtype=np.float64)
             up = index == st["floors"][0]
-            self.poly(fp, fill=(205, 170, 130) if up else (250, 250, 250), outline=STAIRS_RGB, width=2)
-            d = np.asarray(st["direction"], dtype=np.float64)
-            n = int(st.get("risers", 16))
-            (x0, y0), (x1, y1) = fp.min(axis=0), fp.max(axis=0)
-            for k in range(1, n):
-                s = k / n
-                if abs(d[0]) > 0.5:
-                    x = x0 + s * (x1 - x0)
-                    seg = [[x, y0], [x, y1]]
-                else:
-                    y = y0 + s * (y1 - y0)
-                    seg = [[x0, y], [x1, y]]
-                a, b = self.px(seg)
-                self.draw.line([tuple(a), tuple(b)], fill=STAIRS_RGB, width=1)
-            c = fp.mean(axis=0)
-            a, b = self.px([c - d * 1.2, c + d * 1.2])
-            self.draw.line([tuple(a), tuple(b)], fill=(120, 0, 0), width=3)
-            self.draw.ellipse([b[0] - 5, b[1] - 5, b[0] + 5, b[1] + 5], fill=(120, 0, 0))
+            if "flights" not in st:  # one straight flight
+                self._flight(st["footprint"], st["direction"], int(st.get("risers", 16)), up)
+                continue
+            if st.get("landing"):
+                self.poly(st["landing"]["footprint"], fill=(205, 170, 130) if up else (250, 250, 250),
+                          outline=STAIRS_RGB, width=2)
+            for k, fl in enumerate(st["flights"]):
+                self._flight(fl["footprint"], fl["direction"], int(fl["steps"]) + 1, up, label=k == 0)
+
+    def _flight(self, footprint: Any, direction: Any, n: int, up: bool, label: bool = True) -> None:
+        """One flight: its footprint, `n - 1` tread lines across it and an arrow pointing up it."""
+        fp = np.asarray(footprint, dtype=np.float64)
+        self.poly(fp, fill=(205, 170, 130) if up else (250, 250, 250), outline=STAIRS_RGB, width=2)
+        d = np.asarray(direction, dtype=np.float64)
+        (x0, y0), (x1, y1) = fp.min(axis=0), fp.max(axis=0)
+        for k in range(1, n):
+            s = k / n
+            if abs(d[0]) > 0.5:
+                x = x0 + s * (x1 - x0)
+                seg = [[x, y0], [x, y1]]
+            else:
+                y = y0 + s * (y1 - y0)
+                seg = [[x0, y], [x1, y]]
+            a, b = self.px(seg)
+            self.draw.line([tuple(a), tuple(b)], fill=STAIRS_RGB, width=1)
+        c = fp.mean(axis=0)
+        reach = min(1.2, 0.4 * float(np.dot(fp.max(axis=0) - fp.min(axis=0), np.abs(d))))
+        a, b = self.px([c - d * reach, c + d * reach])
+        self.draw.line([tuple(a), tuple(b)], fill=(120, 0, 0), width=3)
+        self.draw.ellipse([b[0] - 5, b[1] - 5, b[0] + 5, b[1] + 5], fill=(120, 0, 0))
+        if label:
             self.label(c + np.array([d[1], -d[0]]) * 0.3, "STAIRS UP" if up else "STAIRS DOWN", self.font, (120, 0, 0))
 
     def _furniture(self, scene: Scene, z0: float, z1: float) -> list[tuple[str, npt.NDArray[np.float64]]]:
@@ -183,7 +195,8 @@ class _Panel:
         items = [(iid, b) for iid, b in bounds.items()
                  if scene.instances[iid].category not in STRUCTURE and z0 - 0.05 <= b[0, 2] < z0 + 2.0
                  and not (scene.instances[iid].category == "lighting" and b[0, 2] > z0 + 1.2)]
-        items.sort(key=lambda ib: -(ib[1][1, 2]))  # tall first, small things on top
+        # flat coverings (rugs) first, then tall first, small things on top
+        items.sort(key=lambda ib: (bool(ib[1][1, 2] - ib[1][0, 2] > 0.02), -(ib[1][1, 2])))
         for iid, b in items:
             inst = scene.instances[iid]
             rgb = COLOR_NAMES.get(inst.color_name or "gray", (128, 128, 128))
@@ -192,7 +205,7 @@ class _Panel:
             if inst.category in ("cushion", "lighting", "curtain"):
                 continue
             centre = 0.5 * (b[0, :2] + b[1, :2])
-            labels.append((inst.category.replace("_", " "), centre))
+            labels.append((inst.label.replace("_", " "), centre))
         return labels
 
     def _doors(self, scene: Scene, index: int) -> None:

@@ -30,7 +30,7 @@ from hsgm.scenes.model import Scene
 from hsgm.scenes.names import DEFAULT_NAMES
 
 GENERATOR = "hsgm.scenes.house_open"
-DETAIL = 10  # rings of rounded soft furnishings (sofas, beds, cushions, curtains); posts get 2x sides
+DETAIL = 12  # rings of rounded soft furnishings (sofas, beds, cushions, curtains); posts get 2x sides
 
 
 @dataclass(frozen=True)

@@ -29,6 +29,7 @@ BOXES: Maker = (lambda k, u, v: op.boxes_row(k, u - 0.3, u + 0.3, v - 0.15, v + 
 
 DRESSINGS: dict[str, tuple[tuple[Maker, ...], int, int]] = {  # name -> (makers, fewest, most)
     "kitchen counter": ((KETTLE, BOWL, JARS, JARS, VASE), 1, 4),
+    "kitchen island": ((BOWL, VASE, BOOKS), 1, 2),
     "dining table": ((VASE, BOWL, CANDLES), 1, 2),
     "coffee table": ((BOOKS, CANDLES, BOWL, VASE), 1, 3),
     "desk": ((BOOKS, LAMP, BOOKS), 1, 2),
@@ -38,6 +39,8 @@ DRESSINGS: dict[str, tuple[tuple[Maker, ...], int, int]] = {  # name -> (makers,
     "tv stand": ((VASE, BOOKS, CANDLES), 0, 2),
     "nightstand": ((BOOKS,), 0, 1),
     "filing cabinet": ((BOOKS,), 0, 1),
+    "bathroom vanity": ((JARS, CANDLES), 1, 2),
+    "utility cabinet": ((JARS, BOXES), 0, 1),
     "wardrobe": ((BOXES,), 0, 1),
     "card table": ((BOOKS, BOWL), 0, 1),
     "patio table": ((VASE, CANDLES), 0, 1),
@@ -82,13 +85,13 @@ def _place(f: Furnisher, maker: Maker, top_lo: np.ndarray, top_hi: np.ndarray, l
         bhi = np.array([wx + r, wy + r, z + h])
         if np.any(np.all((np.minimum(hi, bhi) - np.maximum(lo, blo)) > 1e-3, axis=1)):
             continue
-        u, v = _plan_point(f.canvas.transform, wx, wy)
+        u, v = plan_point(f.canvas.transform, wx, wy)
         build(Kit(f.canvas, LocalFrame(0.0, 0.0, 0), z, f.room, f.rng), u, v)
         return blo, bhi
     return None
 
 
-def _plan_point(t: PlanTransform, wx: float, wy: float) -> tuple[float, float]:
+def plan_point(t: PlanTransform, wx: float, wy: float) -> tuple[float, float]:
     """The plan-frame point a world point comes from (the inverse of `PlanTransform.point`)."""
     u, v = (wy, wx) if t.swap else (wx, wy)
     return (-u if t.flip_x else u, -v if t.flip_y else v)

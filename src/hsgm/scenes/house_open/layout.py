@@ -45,7 +45,7 @@ BAND_POOLS: dict[str, dict[str, float]] = {
     "single": {"bathroom": 2.0, "laundry room": 1.5, "office": 1.0, "bedroom": 2.5, "closet": 0.6},
     "ground": {"bathroom": 1.5, "laundry room": 1.5, "office": 1.0, "library": 0.8, "gym": 0.8, "closet": 0.8},
     "upper_s": {"bathroom": 2.5, "closet": 1.2, "laundry room": 0.8, "office": 1.0, "bedroom": 1.0},
-    "upper_n": {"bedroom": 4.0, "gym": 0.8, "game room": 0.8, "library": 0.8, "office": 0.6, "bathroom": 0.6},
+    "upper_n": {"bedroom": 5.0, "gym": 0.7, "game room": 0.7, "library": 0.7, "office": 0.5, "bathroom": 0.6},
 }
 BAND_CAPS: dict[str, int] = {"laundry room": 1, "closet": 1, "office": 1, "library": 1, "gym": 1,
                              "game room": 1, "bathroom": 2, "pantry": 1}
@@ -141,9 +141,7 @@ def _try_plan(rng: np.random.Generator, cfg: HouseConfig, n_floors: int) -> Open
     if service is None:
         return None
     rooms, hall = service
-    wings = _wings(rng, main, shape, kind)
-    if wings is None:
-        return None
+    wings = _wings(rng, main, shape, kind, {r.type for r in rooms})
     indoor = zones + rooms + [r for w in wings for r in w]
     patio = _patio(rng, main, shape, wings)
     ground = _floor(0, indoor, [patio] if patio is not None else [])
@@ -261,17 +259,22 @@ def _mirror_room(room: RoomPlan, band: Rect) -> RoomPlan:
     return RoomPlan(room.type, sorted(_mirror_rect(c, band) for c in room.cells))
 
 
-def _wings(rng: np.random.Generator, main: Rect, shape: str, kind: str) -> list[list[RoomPlan]] | None:
-    """Wings north of the great room: none (rect), one at an end (L) or one at each end (U)."""
+def _wings(rng: np.random.Generator, main: Rect, shape: str, kind: str, taken: set[str]) -> list[list[RoomPlan]]:
+    """Wings north of the great room: none (rect), one at an end (L) or one at each end (U).
+
+    `taken` are the storey's room types so far: a type capped at one per storey is not repeated.
+    """
     ends = {"rect": [], "L": [str(rng.choice(["W", "E"]))], "U": ["W", "E"]}[shape]
     wings: list[list[RoomPlan]] = []
     used: set[tuple[str, ...]] = set()
     for end in ends:
         ww, dw = _u(rng, 3.3, 4.6), _u(rng, 3.6, 6.6)
         x0, x1 = (main.x0, _q(main.x0 + ww)) if end == "W" else (_q(main.x1 - ww), main.x1)
-        options = [o for o in WINGS[kind] if o not in used or o == ("bedroom",)]
-        types = options[int(rng.integers(len(options)))]
+        once = {t for t in taken if BAND_CAPS.get(t, 99) == 1}
+        options = [o for o in WINGS[kind] if (o not in used or o == ("bedroom",)) and not once & set(o)]
+        types = options[int(rng.integers(len(options)))] if options else ("bedroom",)
         used.add(types)
+        taken |= set(types)
         if len(types) == 2 and dw < 5.4:
             dw = _u(rng, 5.4, 6.6)
         y0 = main.y1
@@ -297,7 +300,7 @@ def _patio(rng: np.random.Generator, main: Rect, shape: str, wings: list[list[Ro
     w = min(free[1] - free[0], _u(rng, 3.2, 5.5))
     if w < 2.6:
         return None
-    a = _q(float(rng.uniform(free[0], free[1] - w)))
+    a = _q(float(rng.uniform(free[0], max(free[0], free[1] - w))))
     return RoomPlan("patio", [Rect(a, main.y1, _q(a + w), _q(main.y1 + _u(rng, 2.4, 3.6)))])
 
 
@@ -413,7 +416,7 @@ def _glass_doors(rng: np.random.Generator, cfg: HouseConfig, fp: FloorPlan, room
             return False
         _, seg, a, b = best
         w = min(_u(rng, *GLASS_DOOR_WIDTH), b - a)
-        lo = _q(float(rng.uniform(a, b - w)))
+        lo = _q(float(rng.uniform(a, max(a, b - w))))
         fp.openings.append(Opening(seg, lo, _q(lo + w), cfg.door_height, "glass"))
     return True
 
@@ -472,15 +475,17 @@ def _balcony(rng: np.random.Generator, rooms: list[RoomPlan], north: Rect, wing_
                 lo, hi = (max(lo, b), hi) if a <= lo else (lo, min(hi, a))
         if hi - lo >= 2.4:
             w = min(hi - lo, _u(rng, 2.4, 4.0))
-            x0 = _q(float(rng.uniform(lo, hi - w)))
+            x0 = _q(float(rng.uniform(lo, max(lo, hi - w))))
             return RoomPlan("balcony", [Rect(x0, north.y1, _q(x0 + w), _q(north.y1 + _u(rng, 1.4, 1.9)))])
     return None
 
 
 def _plan_ok(plan: OpenHousePlan, cfg: HouseConfig) -> bool:
     types = [r.type for f in plan.floors for r in f.plan.rooms]
-    if "bedroom" not in types or "bathroom" not in types or types.count("kitchen") != 1:
+    if types.count("bedroom") < 2 or "bathroom" not in types or types.count("kitchen") != 1:
         return False
+    if len(plan.floors) == 2 and [r.type for r in plan.floors[1].plan.rooms].count("bedroom") < 2:
+        return False  # the bedrooms are upstairs
     for f in plan.floors:
         n = f.indoor_count
         area = sum(r.area for i, r in enumerate(f.plan.rooms) if not f.outdoor(i))

@@ -86,7 +86,7 @@ def horizontal_disc(k: Kit, iid: int, cu: float, cz: float, r: float, v0: float,
 # ---- floor coverings and small things -------------------------------------------------------
 
 def rug(k: Kit, u0: float, v0: float, u1: float, v1: float, name: str = "rug") -> int:
-    iid = k.new("objects", ("red", "blue", "beige", "gray", "cream", "green", "brown", "purple"), "fabric", name)
+    iid = k.new("objects", ("red", "blue", "beige", "gray", "cream", "green", "brown", "purple"), "carpet", name)
     k.box(iid, (u0, v0, 0.0), (u1, v1, RUG_H), role="rug")
     border = _pick(k, ("white", "black", "brown", "yellow", "cream"))
     t = 0.06
@@ -315,7 +315,7 @@ def weight_bench(k: Kit) -> int:
 
 
 def yoga_mat(k: Kit, u0: float, v0: float) -> int:
-    iid = k.new("gym_equipment", ("purple", "blue", "green", "pink", "black"), "plain", "yoga mat")
+    iid = k.new("gym_equipment", ("purple", "blue", "green", "pink", "black"), "carpet", "yoga mat")
     k.box(iid, (u0, v0, 0.0), (u0 + 0.62, v0 + 1.8, RUG_H), role="rug")
     return iid
 

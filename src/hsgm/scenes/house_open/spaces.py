@@ -91,7 +91,7 @@ def _indoor_space(cfg: HouseConfig, floor: OpenFloor, index: int, cell: Rect) ->
 
 
 def _outdoor_space(cfg: HouseConfig, floor: OpenFloor, index: int, cell: Rect) -> RoomSpace:
-    """A patio or balcony: the slab less the exterior leaf and a free-edge margin; the house wall is its wall."""
+    """A patio or balcony: the slab less the exterior leaf and a free-edge margin."""
     inner = Rect(cell.x0 + OUTDOOR_EDGE, cell.y0 + cfg.exterior_leaf, cell.x1 - OUTDOOR_EDGE, cell.y1 - OUTDOOR_EDGE)
     keepouts, probes = [], []
     for o in floor.plan.openings:
@@ -99,7 +99,7 @@ def _outdoor_space(cfg: HouseConfig, floor: OpenFloor, index: int, cell: Rect) -
             k, p = _glass_zones(o, False, cfg.exterior_leaf)
             keepouts.append(k)
             probes.append(p)
-    return RoomSpace(inner, keepouts, probes, ("S",), (), 3.0)
+    return RoomSpace(inner, keepouts, probes, ("S", "E", "N", "W"), (), 3.0)  # things stand by the edges too
 
 
 def _glass_zones(o: Opening, room_is_low: bool, face: float) -> tuple[Rect, Rect]:
