@@ -16,7 +16,7 @@ from hsgm.scenes.names import OBJECT_NAMES, ROOM_WORDS, category_of, words_for
 from hsgm.sim.navmesh import NavMesh
 
 # (seed, floors) chosen to cover every footprint and stair shape (see test_shapes_and_stairs_are_covered)
-HOUSES = ((103, 2), (106, 2), (113, 2), (110, 2), (112, 1), (104, 1))
+HOUSES = ((115, 2), (106, 2), (113, 2), (110, 2), (112, 1), (104, 1))
 AGENT_RADIUS = 0.2
 
 
@@ -227,3 +227,32 @@ def test_density_zero_leaves_the_building_only() -> None:
     names = {i.name for i in scene.instances.values()}
     assert names <= {"wall", "low wall", "floor", "ceiling", "door frame", "glass door", "front door",
                      "patio floor", "balcony floor", "balcony railing", "stairs", "railing"}
+
+
+def test_spine_houses_stay_unnamed() -> None:
+    """The spine style keeps its output (and so its content hashes and splits): no names."""
+    assert all(i.name is None for i in generate_house(2, 1).instances.values())
+
+
+def test_builtin_open_houses_are_listed_cached_and_named_apart(tmp_path, monkeypatch) -> None:  # type: ignore[no-untyped-def]
+    from hsgm.errors import SceneError
+    from hsgm.scenes import builtin
+
+    monkeypatch.setenv("HSGM_DATA", str(tmp_path))
+    houses = builtin.BUILTIN_OPEN_HOUSES
+    floors = [f for _, f in houses]
+    assert len(houses) == 20 and len(set(houses)) == 20
+    assert floors.count(2) >= 8 and floors[:12].count(2) >= 6
+    assert not {s for s, _ in houses} & {s for s, _ in builtin.BUILTIN_HOUSES}
+    index = floors.index(1)
+    seed = houses[index][0]
+    assert builtin.builtin_open_name(index) == f"house_open_v{builtin.OPEN_GENERATOR_VERSION}_s{seed}_1f"
+    first = builtin.builtin_open_house(index)
+    path = builtin.builtin_open_path(index)
+    assert path.is_file() and path.with_name(path.stem + ".semantic.json").is_file()
+    again = builtin.builtin_open_house(index)  # loaded from the cache, names and all
+    assert again.content_hash() == first.content_hash()
+    assert again.metadata["style"] == "open" and again.metadata["seed"] == seed
+    assert {i.name for i in again.instances.values()} == {i.name for i in first.instances.values()}
+    with pytest.raises(SceneError, match="open house index 20 is out of range"):
+        builtin.builtin_open_house(20)

@@ -26,6 +26,7 @@ ROOM_FILL: dict[str, tuple[int, int, int]] = {
     "balcony": (215, 215, 195), "entryway": (220, 225, 235),
 }
 WALL_RGB = (45, 45, 50)
+LOW_WALL_RGB = (140, 140, 150)
 DOOR_RGB = (230, 110, 20)
 STAIRS_RGB = (150, 90, 40)
 NAV_RGBA = (40, 170, 80, 90)
@@ -144,12 +145,15 @@ class _Panel:
             self.poly(t, fill=NAV_RGBA)
 
     def _walls(self, scene: Scene, z0: float, z1: float) -> None:
-        """Wall pieces cut at 1.2 m above the floor, filled dark."""
+        """Wall pieces cut at 1.2 m above the floor, filled dark; low walls (under 1.2 m) lighter."""
         walls = [i for i, inst in scene.instances.items() if inst.category == "wall"]
         h = z0 + 1.2
         for lo, hi in _wall_boxes(scene, walls):
+            rect = [[lo[0], lo[1]], [hi[0], lo[1]], [hi[0], hi[1]], [lo[0], hi[1]]]
             if lo[2] < h < hi[2]:
-                self.poly([[lo[0], lo[1]], [hi[0], lo[1]], [hi[0], hi[1]], [lo[0], hi[1]]], fill=WALL_RGB)
+                self.poly(rect, fill=WALL_RGB)
+            elif lo[2] < z0 + 0.5 < hi[2] <= h:
+                self.poly(rect, fill=LOW_WALL_RGB)
 
     def _stairs(self, scene: Scene, index: int) -> None:
         for st in scene.metadata.get("stairs", []) or []:

@@ -33,6 +33,7 @@ LOW_WALL_SILL = 1.0  # top of a low wall above the floor (m)
 GLASS_DOOR_WIDTH = (1.8, 2.2)  # wall opening of a glass door (m); one leaf of it stays shut
 FRONT_DOOR_WIDTH = 1.0  # the front door's opening (m)
 JOIN_STRIP = 0.35  # furniture keeps this far from a zone join on either side (m)
+PASSAGE = 1.4  # width of a join kept free of furniture for 0.6 m either side, so one can walk through (m)
 MIN_JOIN = 1.4  # shortest wall segment opened as a zone join (m)
 
 # Width along a band (m) of the rooms that fill the service band and the upper bands.
@@ -67,11 +68,13 @@ class Join:
     """A zone join: a wall segment with no wall (or a low wall on part of it) between two zones.
 
     `clear` is the stretch [lo, hi] one can walk through (the join's `Doorway`);
-    `low` the stretch that has a low wall, if any.
+    `passage` the part of it furniture leaves free on both sides (PASSAGE wide, or all of
+    a shorter join); `low` the stretch that has a low wall, if any.
     """
 
     segment: Segment
     clear: tuple[float, float]
+    passage: tuple[float, float]
     low: tuple[float, float] | None = None
 
 
@@ -323,7 +326,7 @@ def _ground_openings(rng: np.random.Generator, cfg: HouseConfig, floor: OpenFloo
     for (a, b), segs in shared.items():
         if a in zones and b in zones:
             for s in segs:
-                _zone_join(floor, cfg, s)
+                _zone_join(rng, floor, cfg, s)
         elif entry in (a, b) and (a in zones or b in zones):
             entry_segs += segs
     opened = [s for s in entry_segs if s.length >= MIN_JOIN] or [max(entry_segs, key=lambda s: s.length)]
@@ -342,18 +345,28 @@ def _ground_openings(rng: np.random.Generator, cfg: HouseConfig, floor: OpenFloo
     return _glass_doors(rng, cfg, fp, zones, "patio")
 
 
-def _zone_join(floor: OpenFloor, cfg: HouseConfig, seg: Segment) -> None:
+def _zone_join(rng: np.random.Generator, floor: OpenFloor, cfg: HouseConfig, seg: Segment) -> None:
     """No wall at all along `seg`; its clear stretch runs between the door-frame faces at its ends
     (a door beside the join may stand FRAME_PROUD out of the wall)."""
     half = cfg.wall_thickness / 2 + FRAME_PROUD
     floor.plan.openings.append(Opening(seg, seg.a, seg.b, cfg.ceiling_height, "zone"))
-    floor.joins.append(Join(seg, (_q(seg.a + half), _q(seg.b - half))))
+    clear = (_q(seg.a + half), _q(seg.b - half))
+    floor.joins.append(Join(seg, clear, _passage(rng, clear)))
+
+
+def _passage(rng: np.random.Generator, clear: tuple[float, float]) -> tuple[float, float]:
+    """A PASSAGE-wide stretch at a random place along a join's clear stretch."""
+    a, b = clear
+    if b - a <= PASSAGE:
+        return clear
+    lo = _q(float(rng.uniform(a, b - PASSAGE)))
+    return (lo, _q(lo + PASSAGE))
 
 
 def _entry_join(rng: np.random.Generator, floor: OpenFloor, cfg: HouseConfig, seg: Segment) -> None:
     """A space opens on another: fully, or past a low wall over one end of the segment."""
     if seg.length < 3.2 or rng.random() >= 0.55:
-        _zone_join(floor, cfg, seg)
+        _zone_join(rng, floor, cfg, seg)
         return
     half = cfg.wall_thickness / 2 + FRAME_PROUD
     low_len = _q(float(rng.uniform(1.0, seg.length - 1.8)))
@@ -365,7 +378,7 @@ def _entry_join(rng: np.random.Generator, floor: OpenFloor, cfg: HouseConfig, se
         clear = (_q(way[0] + half), way[1])
     floor.plan.openings.append(Opening(seg, low[0], low[1], cfg.ceiling_height, "low", LOW_WALL_SILL))
     floor.plan.openings.append(Opening(seg, way[0], way[1], cfg.ceiling_height, "zone"))
-    floor.joins.append(Join(seg, clear, low))
+    floor.joins.append(Join(seg, clear, _passage(rng, clear), low))
 
 
 def _door_to(rng: np.random.Generator, cfg: HouseConfig, fp: FloorPlan, shared: dict[tuple[int, int], list[Segment]],

@@ -19,7 +19,7 @@ from hsgm.scenes.house.parts import Rect
 from hsgm.scenes.house_open.layout import JOIN_STRIP, LOW_WALL_SILL, Join, OpenFloor, OpenHousePlan
 from hsgm.scenes.house_open.storey import glass_door_clear
 
-PASSAGE = 1.4  # width kept clear through a zone join (m)
+PASSAGE_DEPTH = 0.6  # the passage through a join stays free this far from its line, either side (m)
 OUTDOOR_EDGE = 0.15  # patio furniture keeps this far from the slab's free edges (m)
 
 
@@ -70,7 +70,7 @@ def _indoor_space(cfg: HouseConfig, floor: OpenFloor, index: int, cell: Rect) ->
         if index in (j.segment.low, j.segment.high) and _join_on_cell(j, cell):
             zones, probe = _join_zones(j, index == j.segment.low, half, cell)
             keepouts += zones
-            probes.append(probe)
+            probes += [probe] if probe is not None else []
             if j.low is None and _covers_side(j, cell):
                 open_sides.append(_side_of(j, cell))
     for other in fp.rooms[index].cells:
@@ -141,12 +141,14 @@ def _band(j: Join, span: tuple[float, float], room_is_low: bool, half: float, d0
     return Rect(span[0], p, span[1], q) if s.axis == "x" else Rect(p, span[0], q, span[1])
 
 
-def _join_zones(j: Join, room_is_low: bool, half: float, cell: Rect) -> tuple[list[Rect], Rect]:
-    """Keep-outs (a strip along the clear stretch, a passage through its middle) and a probe."""
-    lo, hi = max(j.clear[0], cell.x0 if j.segment.axis == "x" else cell.y0), min(
-        j.clear[1], cell.x1 if j.segment.axis == "x" else cell.y1)
-    strip = _band(j, (lo, hi), room_is_low, 0.0, 0.0, JOIN_STRIP)
-    m, w = 0.5 * (lo + hi), min(PASSAGE, hi - lo)
-    passage = _band(j, (m - w / 2, m + w / 2), room_is_low, 0.0, 0.0, 0.9)
-    probe = _band(j, (m - w / 2 + 0.15, m + w / 2 - 0.15), room_is_low, half, MARGIN + 0.02, MARGIN + FRONT / 2)
+def _join_zones(j: Join, room_is_low: bool, half: float, cell: Rect) -> tuple[list[Rect], Rect | None]:
+    """Keep-outs (a strip along the clear stretch, the passage) and a probe in the passage,
+    on this cell's part of the join (no passage nor probe when the passage is beside another cell)."""
+    c0, c1 = (cell.x0, cell.x1) if j.segment.axis == "x" else (cell.y0, cell.y1)
+    strip = _band(j, (max(j.clear[0], c0), min(j.clear[1], c1)), room_is_low, 0.0, 0.0, JOIN_STRIP)
+    lo, hi = max(j.passage[0], c0), min(j.passage[1], c1)
+    if hi - lo < 0.6:
+        return [strip], None
+    passage = _band(j, (lo, hi), room_is_low, 0.0, 0.0, PASSAGE_DEPTH)
+    probe = _band(j, (lo + 0.15, hi - 0.15), room_is_low, half, MARGIN + 0.02, MARGIN + FRONT / 2)
     return [strip, passage], probe
