@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from functools import cache
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -234,7 +235,7 @@ def test_spine_houses_stay_unnamed() -> None:
     assert all(i.name is None for i in generate_house(2, 1).instances.values())
 
 
-def test_builtin_open_houses_are_listed_cached_and_named_apart(tmp_path, monkeypatch) -> None:  # type: ignore[no-untyped-def]
+def test_builtin_open_houses_are_listed_cached_and_named_apart(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     from hsgm.errors import SceneError
     from hsgm.scenes import builtin
 
