@@ -228,7 +228,8 @@ def _episode(
     facts: SceneFacts | None = None,
 ) -> Episode:
     if facts is not None:  # the human style
-        route = read_route(src.scene, traj.path, traj.start.yaw, RouteConfig(structure_landmarks=True))
+        cfg_route = RouteConfig(structure_landmarks=True)
+        route = read_route(src.scene, traj.path, traj.start.yaw, cfg_route, (facts.items, facts.boxes))
         text = describe_human(route, Walk.of(traj.path), facts, rng, cfg.human)
     else:
         route = read_route(src.scene, traj.path, traj.start.yaw)

@@ -18,6 +18,7 @@ import math
 import re
 from collections.abc import Sequence
 from dataclasses import dataclass
+from itertools import pairwise
 
 import numpy as np
 
@@ -35,8 +36,10 @@ SMALL = frozenset({"cushion", "towel", "clothes", "objects"})  # not worth a cla
 class HumanConfig:
     """Length targets (R2R-CE train) and the randomness of human-style wording."""
 
-    words_median: float = 25.0  # of the drawn target length (train: 25)
-    words_p90: float = 41.0  # 90th percentile of the drawn target length (train: 41)
+    # The drawn target's median and 90th percentile, a little above train's 25 and 41: a route
+    # cannot always fill the longest targets, so what comes out lands on train's (open houses).
+    words_median: float = 26.0
+    words_p90: float = 52.0
     min_words: int = 6
     max_words: int = 100
     sentence_words: tuple[float, float] = (9.0, 17.0)  # a sentence closes once it reaches a length drawn here
@@ -109,7 +112,8 @@ class _Goal:
 
 @dataclass(frozen=True)
 class _Ctx:
-    """What one instruction is written from; `words` keeps each room's name once chosen."""
+    """What one instruction is written from; `words` and `names` keep each room's and each
+    landmark's name once chosen, so one thing is called one way throughout."""
 
     walk: Walk
     facts: rel.SceneFacts
@@ -117,6 +121,7 @@ class _Ctx:
     rng: np.random.Generator
     cfg: HumanConfig
     words: dict[int | None, str]
+    names: dict[int, str]
 
 
 def draw_words(rng: np.random.Generator, cfg: HumanConfig = HumanConfig()) -> int:
@@ -130,7 +135,7 @@ def describe_human(
     route: Route, walk: Walk, facts: rel.SceneFacts, rng: np.random.Generator, cfg: HumanConfig = HumanConfig()
 ) -> str:
     """A human-style instruction for `route` along `walk` in the scene of `facts`."""
-    ctx = _Ctx(walk, facts, route, rng, cfg, {})
+    ctx = _Ctx(walk, facts, route, rng, cfg, {}, {})
     target = draw_words(rng, cfg)
     goal = _choose_goal(ctx)
     parts = _parts(ctx)
@@ -185,20 +190,31 @@ def simple_name(ctx: _Ctx, lm: Landmark, at: FloatArray | None = None) -> str | 
     fine, cat = name_words(lm)
     mine = [ctx.facts.items[k] for k in ctx.facts.in_room(lm.room_id)] or [lm]
     options: list[str] = []
-    if sum(rel.kind_of(x) == rel.kind_of(lm) for x in mine) == 1:
-        options += list(fine or cat)
+    if fine and sum(rel.kind_of(x) == rel.kind_of(lm) for x in mine) == 1:
+        options += list(fine)
     if sum(x.category == lm.category for x in mine) == 1:
         options += list(cat)
     if not options and at is not None and rel.nearest_of_kind(ctx.facts, lm, at):
         options += list(fine or cat)
-    return str(ctx.rng.choice(options)) if options else None
+    if not options:
+        return None
+    return _remember(ctx, lm, options)
+
+
+def _remember(ctx: _Ctx, lm: Landmark, options: Sequence[str]) -> str:
+    """The name `lm` was given before in this instruction when it is among `options`, else a new pick."""
+    said = ctx.names.get(lm.instance_id)
+    if said is None or said not in options:
+        said = str(ctx.rng.choice(list(options)))
+        ctx.names.setdefault(lm.instance_id, said)
+    return said
 
 
 def refer(ctx: _Ctx, lm: Landmark, at: FloatArray | None = None) -> list[str]:
     """Noun phrases (no article) that tell `lm` apart in its room: a bare name, with its colour,
     by a relation (the chairs round it, two things it stands between); empty when none does."""
     fine, cat = name_words(lm)
-    word = str(ctx.rng.choice(list(fine or cat)))
+    word = _remember(ctx, lm, fine or cat)
     base = simple_name(ctx, lm, at)
     out = [base] if base else []
     if lm.color and _colour_tells(ctx, lm) and ctx.rng.random() < ctx.cfg.color_prob * 2:
@@ -234,10 +250,12 @@ def _relational(ctx: _Ctx, lm: Landmark, base: str) -> list[str]:
 def _unique_name(ctx: _Ctx, lm: Landmark) -> str | None:
     """A bare name of `lm` only if it is the one of its kind in its room."""
     mine = [ctx.facts.items[k] for k in ctx.facts.in_room(lm.room_id)]
-    if sum(rel.kind_of(x) == rel.kind_of(lm) for x in mine) != 1:
-        return None
     fine, cat = name_words(lm)
-    return str((fine or cat)[0])
+    if fine and sum(rel.kind_of(x) == rel.kind_of(lm) for x in mine) == 1:
+        return _remember(ctx, lm, fine)
+    if sum(x.category == lm.category for x in mine) == 1:
+        return _remember(ctx, lm, cat)
+    return None
 
 
 def room_word(ctx: _Ctx, room_id: int | None, area: bool = False) -> str:
@@ -259,7 +277,7 @@ def room_type(ctx: _Ctx, room_id: int | None) -> str | None:
 
 
 def _parts(ctx: _Ctx) -> list[_Part]:
-    events = list(ctx.route.events)
+    events = [e for e in ctx.route.events if not _within_flight(ctx.walk, e)]
     out: list[_Part] = []
     i = 0
     while i < len(events):
@@ -274,6 +292,34 @@ def _parts(ctx: _Ctx) -> list[_Part]:
     return _last_crossing_kept(out)
 
 
+def _flight_end(walk: Walk, s: float) -> float | None:
+    """Where the staircase that starts at `s` ends: its last flight (flights 4 m apart or less join)."""
+    climbs = walk.climbs()
+    k = next((i for i, c in enumerate(climbs) if abs(c[0] - s) < 1.0), None)
+    if k is None:
+        return None
+    end = climbs[k][1]
+    for start_b, end_b, way in climbs[k + 1 :]:
+        if way != climbs[k][2] or start_b - end >= 4.0:
+            break
+        end = end_b
+    return end
+
+
+def _within_flight(walk: Walk, e: RouteEvent) -> bool:
+    """Whether `e` is a second flight, or a turn on the half landing, of one staircase (said once)."""
+    climbs = walk.climbs()
+    if e.kind == "turn" and any(s0 + 0.3 < e.s < s1 - 0.3 for s0, s1, _ in climbs):
+        return True  # a turn on the stairs themselves
+    for (_, end_a, way_a), (start_b, _, way_b) in pairwise(climbs):
+        if way_a == way_b and start_b - end_a < 4.0:
+            if e.kind == "stairs" and abs(e.s - start_b) < 1.0:
+                return True
+            if e.kind in ("turn", "exit", "enter") and end_a - 0.5 <= e.s <= start_b + 0.5:
+                return True
+    return False
+
+
 def _last_crossing_kept(parts: list[_Part]) -> list[_Part]:
     """The last room change is always said (the goal's room depends on it)."""
     k = next((j for j in range(len(parts) - 1, -1, -1) if parts[j].kind in ("enter", "exit")), None)
@@ -286,7 +332,8 @@ def _last_crossing_kept(parts: list[_Part]) -> list[_Part]:
 def _event_parts(ctx: _Ctx, e: RouteEvent, before: list[RouteEvent]) -> list[_Part]:
     if e.kind == "start":
         d = e.direction or "straight"
-        return [_Part(hp.START[d], 0.35 if d == "straight" else 0.85, e.s, "start"), *_toward(ctx, e.s)]
+        ahead = [p for p in _toward(ctx, e.s) if p.kind != "straight" or d != "straight"]
+        return [_Part(hp.START[d], 0.35 if d == "straight" else 0.85, e.s, "start"), *ahead]
     if e.kind == "exit":
         first = not any(x.kind == "exit" for x in before)
         opts = _fmt(hp.EXIT, room=room_word(ctx, e.room_id)) + (hp.EXIT_START if first else ())
@@ -305,10 +352,10 @@ def _event_parts(ctx: _Ctx, e: RouteEvent, before: list[RouteEvent]) -> list[_Pa
 
 def _stairs_to(ctx: _Ctx, e: RouteEvent) -> tuple[str, ...]:
     """'go up the stairs to the second floor': the storey the flight ends on, counted from the lowest."""
-    ends = [s1 for s0, s1, _ in ctx.walk.climbs() if abs(s0 - e.s) < 1.0]
-    if not ends or not ctx.facts.scene.floors:
+    end = _flight_end(ctx.walk, e.s)
+    if end is None or not ctx.facts.scene.floors:
         return ()
-    floor = ctx.facts.scene.floor_of_height(float(ctx.walk.at(ends[0] + 0.4)[2]))
+    floor = ctx.facts.scene.floor_of_height(float(ctx.walk.at(end + 0.4)[2]))
     order = sorted(f.index for f in ctx.facts.scene.floors)
     n = order.index(floor) if floor in order else len(hp.FLOOR_WORDS)
     if n >= len(hp.FLOOR_WORDS):
@@ -351,8 +398,8 @@ def _nth_door(ctx: _Ctx, ex: RouteEvent, door: object, before: list[RouteEvent])
     if hall is None or hall.type != "hallway" or door is None:
         return []
     entered = [x.s for x in before if x.kind == "enter" and x.room_id == ex.room_id]
-    s_from = entered[-1] if entered else 0.0
-    got = rel.door_ordinal(ctx.facts, ctx.walk.pts, ctx.walk.s, hall.id, s_from, door)  # type: ignore[arg-type]
+    entry = ctx.walk.at(entered[-1] if entered else 0.0)
+    got = rel.door_ordinal(ctx.facts, hall, entry, door)  # type: ignore[arg-type]
     if got is None or got[0] >= len(hp.ORDINALS):
         return []
     n, side = got
@@ -378,7 +425,8 @@ def _room_with(ctx: _Ctx, room_id: int | None, room: object) -> list[str]:
     if lm is None:
         return []
     fine, cat = name_words(lm)
-    return [o.format(obj=str(ctx.rng.choice(fine or cat))) for o in hp.ENTER_WITH[:2]]
+    name = _remember(ctx, lm, fine or cat)
+    return [o.format(obj=name) for o in hp.ENTER_WITH]
 
 
 def _hall(ctx: _Ctx, en: RouteEvent) -> list[_Part]:
@@ -581,7 +629,8 @@ def _place_goals(ctx: _Ctx, g: FloatArray, room_id: int | None) -> list[_Goal]:
     room = facts.rooms.get(room_id) if room_id is not None else None
     out: list[_Goal] = []
     enters = [e for e in ctx.route.events if e.kind == "enter"]
-    if room is not None and enters and enters[-1].room_id == room_id and walk.length - enters[-1].s <= 2.5:
+    inside_ok = room is not None and room.type not in hp.ON_ROOMS
+    if inside_ok and enters and enters[-1].room_id == room_id and walk.length - enters[-1].s <= 2.5:
         word = room_word(ctx, room_id)
         out.append(
             _Goal(

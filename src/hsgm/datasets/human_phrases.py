@@ -122,16 +122,16 @@ EXIT_START = ("exit the room", "walk out of the room", "leave the room")
 ENTER = ("walk into the {room}", "go into the {room}", "enter the {room}", "head into the {room}")
 ENTER_FROM = ("walk out of the {room2} into the {room}", "exit the {room2} and enter the {room}")
 ENTER_DOOR = ("go through the door into the {room}", "walk through the doorway into the {room}")
-ENTER_AREA = ("walk into the {room}", "continue into the {room}", "head into the {room}")
+ENTER_AREA = ("continue into the {room}", "head into the {room}", "go into the {room}")
 ENTER_OUTSIDE = ("go outside onto the {room}", "step out onto the {room}", "walk out onto the {room}")
 ENTER_NTH = ("enter the {nth} door on the {side}", "go through the {nth} door on the {side}",
              "take the {nth} door on the {side}")  # fmt: skip
 ENTER_SIDE = (
     "enter the {room} on your {side}",
     "go into the {room} on the {side}",
-    "walk into the {room} on your {side}",
+    "take the door on your {side} into the {room}",
 )
-ENTER_WITH = ("walk into the room with the {obj}", "go into the room with the {obj}", "enter the room with the {obj}")
+ENTER_WITH = ("go into the room with the {obj}", "enter the room with the {obj}")
 HALL = (
     "walk down the hallway",
     "go down the hall",
@@ -175,19 +175,19 @@ GOAL: dict[str, tuple[str, ...]] = {
     "near": ("wait near the {obj}", "stop near the {obj}", "stop close to the {obj}"),
     "at": ("stop at the {obj}", "wait at the {obj}", "stop when you reach the {obj}"),
     "between": ("stop between the {a} and the {b}", "wait between the {a} and the {b}"),
-    "inside": ("stop just inside the {room}", "stop once you are inside", "stop once you enter the {room}",
+    "inside": ("stop just inside the {room}", "stop once you are inside", "stop right inside the {room}",
                "wait just inside the door", "stop when you get inside"),
     "hall_end": ("stop at the end of the hallway", "wait at the end of the hall"),
     "top": ("stop at the top of the stairs", "wait at the top of the stairs"),
     "bottom": ("stop at the bottom of the stairs", "wait at the bottom of the stairs"),
-    "room": ("stop in the {room}", "wait in the {room}", "stop once you are in the {room}"),
+    "room": ("stop in the {room}", "wait in the {room}", "stop inside the {room}"),
     "doorway": ("stop in the doorway", "wait in the doorway", "stop at the door"),
     "there": ("wait there", "stop there"),
 }  # fmt: skip
 # How often each relation is chosen when it holds (shaped on the train table's last-sentence openings).
 GOAL_WEIGHT: dict[str, float] = {
-    "front": 2.0, "next": 1.0, "near": 0.8, "at": 0.6, "between": 0.7, "inside": 0.8, "hall_end": 0.9,
-    "top": 0.9, "bottom": 0.7, "room": 0.9, "doorway": 0.5, "there": 0.8,
+    "front": 2.0, "next": 1.0, "near": 0.8, "at": 0.6, "between": 0.7, "inside": 0.6, "hall_end": 0.9,
+    "top": 0.9, "bottom": 0.7, "room": 0.6, "doorway": 0.5, "there": 0.8,
 }  # fmt: skip
 # The move that leads to a bare "wait there".
 THERE_BEFORE = {

@@ -24,7 +24,6 @@ BETWEEN_T = (0.2, 0.8)  # the projection onto A-B lies in this part of the segme
 BETWEEN_OFFSET_M = 0.6  # and this close to the segment (m)
 BETWEEN_SPAN_M = (1.0, 5.0)  # A and B are this far apart (centres, m)
 END_ZONE_M = 1.6  # within this of a hallway's end (along its long axis) is "at the end"
-DOOR_LATERAL_M = 1.6  # a doorway this close to the walk (sideways) is one the walker passes
 WIDE_OPENING_M = 1.8  # a doorway at least this wide is an open-plan opening, not a door
 FLAT = frozenset({"picture", "mirror", "cushion", "towel", "curtain", "lighting", "board_panel", "objects", "clothes"})
 ANCHOR_MIN_M = 0.5  # a thing something stands "between" is at least this big (largest extent)
@@ -154,33 +153,33 @@ def doorway_between(facts: SceneFacts, a: int | None, b: int | None, near: Float
     return min(cands, key=lambda d: float(np.linalg.norm(d.center - near[:2])))
 
 
-def door_ordinal(
-    facts: SceneFacts, pts: FloatArray, s: FloatArray, room_id: int, s_from: float, door: Doorway
-) -> tuple[int, str] | None:
-    """(n, side) when `door` is the n-th doorway of room `room_id` on its side of the walk from `s_from`.
+def door_ordinal(facts: SceneFacts, hall: Room, entry: FloatArray, door: Doorway) -> tuple[int, str] | None:
+    """(n, side) when `door` is the n-th door on its side of hallway `hall`, walking from `entry` (xy).
 
-    Doorways are passed where the walk comes nearest them within `DOOR_LATERAL_M`;
-    only narrow ones count as doors (not open-plan openings). None if `door` is not among them.
+    Walking goes along the hallway's long axis towards `door`; the doors counted are the
+    narrow ones (not open-plan openings) in the hallway's side walls between `entry` and
+    `door`. None for a door at the hallway's end or right where the walk came in.
     """
-    passed: list[tuple[float, str, Doorway]] = []
-    heading = np.gradient(pts[:, :2], axis=0)
-    for d in facts.doorways:
-        if room_id not in d.rooms or d.width >= WIDE_OPENING_M:
-            continue
-        dist = np.linalg.norm(pts[:, :2] - d.center[None], axis=1)
-        dist = np.where(s >= s_from - 0.5, dist, np.inf)
-        i = int(np.argmin(dist))
-        if not dist[i] <= DOOR_LATERAL_M:
-            continue
-        rel = d.center - pts[i, :2]
-        cross = heading[i, 0] * rel[1] - heading[i, 1] * rel[0]
-        passed.append((float(s[i]), "left" if cross > 0 else "right", d))
-    passed.sort(key=lambda x: x[0])
-    mine = next((x for x in passed if x[2] is door), None)
-    if mine is None:
+    axis, _, _ = long_axis(hall)
+    other = 1 - axis
+    mid = float(hall.polygon[:, other].min() + hall.polygon[:, other].max()) / 2
+    ahead = float(door.center[axis] - entry[axis])
+    if abs(ahead) < 0.5 or abs(float(door.center[other]) - mid) < 0.3:
         return None
-    same_side = [x for x in passed if x[1] == mine[1] and x[0] <= mine[0]]
-    return len(same_side), mine[1]
+    sign = 1.0 if ahead > 0 else -1.0
+
+    def side(d: Doorway) -> str:
+        offset = float(d.center[other]) - mid  # left of a walk along +x is +y; along +y it is -x
+        left = offset * sign > 0 if axis == 0 else offset * sign < 0
+        return "left" if left else "right"
+
+    doors = [
+        d for d in facts.doorways
+        if hall.id in d.rooms and d.width < WIDE_OPENING_M and abs(float(d.center[other]) - mid) >= 0.3
+        and 0.5 <= (float(d.center[axis]) - float(entry[axis])) * sign <= abs(ahead) + 1e-6
+    ]  # fmt: skip
+    n = sum(side(d) == side(door) for d in doors)
+    return (n, side(door)) if any(d is door for d in doors) else None
 
 
 def distinctive(facts: SceneFacts, room_id: int | None, floor: int) -> Landmark | None:

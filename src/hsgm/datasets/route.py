@@ -7,6 +7,7 @@ shortest path (its corners are the decision points). Output is an ordered list o
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 from itertools import pairwise
 
@@ -238,11 +239,13 @@ def read_route(
     path: FloatArray,
     start_yaw: float | None = None,
     cfg: RouteConfig = RouteConfig(),
+    marks: tuple[Sequence[Landmark], FloatArray] | None = None,
 ) -> Route:
     """Events along `path` (internal frame) in `scene`, ordered by arclength.
 
     With `start_yaw` (rad) the start event says how to turn onto the route:
-    'straight', 'left', 'right' or 'around'.
+    'straight', 'left', 'right' or 'around'. `marks` are the scene's `landmarks` when
+    the caller has them already (they are the same for every route in a scene).
     """
     pts, s = densify(path)
     names = {r.id: r.type for r in scene.rooms}
@@ -264,7 +267,7 @@ def read_route(
     for st, direction in stairs_events(pts, s, cfg):
         events.append(RouteEvent("stairs", st, direction=direction))
         events = [_exit_before(e, st) for e in events]
-    items, boxes = landmarks(scene, cfg.structure_landmarks)
+    items, boxes = (list(marks[0]), marks[1]) if marks is not None else landmarks(scene, cfg.structure_landmarks)
     goal_lm = _goal_landmark(pts[-1], int(rooms[-1]), items, boxes, cfg)
     events.extend(_passed(pts, s, rooms, items, boxes, goal_lm, cfg))
     start_lms = _near(pts[0], int(rooms[0]), items, boxes, 3.0)

@@ -67,8 +67,7 @@ class BuiltinSplit:
         from hsgm.scenes import builtin
 
         if self.family == "open":
-            houses = getattr(builtin, "OPEN_GENERATOR_VERSION", builtin.GENERATOR_VERSION)
-            return f"open{OPEN_GENERATOR_VERSION}+houses{houses}"
+            return f"open{OPEN_GENERATOR_VERSION}+houses{builtin.OPEN_GENERATOR_VERSION}"
         return f"{GENERATOR_VERSION}+houses{builtin.GENERATOR_VERSION}"
 
 
@@ -119,14 +118,10 @@ def builtin_house_source(index: int, root: Path | None = None) -> SceneSource:
 
 def open_house_source(index: int, root: Path | None = None) -> SceneSource:
     """Built-in open-style house `index` (`hsgm.scenes.builtin.builtin_open_house`) with its navmesh."""
-    from hsgm.scenes import builtin
+    from hsgm.scenes.builtin import builtin_open_house, builtin_open_path
 
-    if not hasattr(builtin, "builtin_open_house"):
-        raise DatasetError("this hsgm has no open-style houses (hsgm.scenes.builtin.builtin_open_house); update it")
-    scene = builtin.builtin_open_house(index)  # type: ignore[attr-defined,unused-ignore]
-    path = builtin.builtin_open_path(index)  # type: ignore[attr-defined,unused-ignore]
-    scene_id = Path(path).relative_to(data_dir() / "scenes").as_posix()
-    return scene_source(scene, scene_id, root)
+    scene_id = builtin_open_path(index).relative_to(data_dir() / "scenes").as_posix()
+    return scene_source(builtin_open_house(index), scene_id, root)
 
 
 def scene_source(scene: Scene, scene_id: str, root: Path | None = None) -> SceneSource:
