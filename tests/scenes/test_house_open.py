@@ -257,3 +257,19 @@ def test_builtin_open_houses_are_listed_cached_and_named_apart(tmp_path: Path, m
     assert {i.name for i in again.instances.values()} == {i.name for i in first.instances.values()}
     with pytest.raises(SceneError, match="open house index 20 is out of range"):
         builtin.builtin_open_house(20)
+
+
+def test_cli_generates_an_open_house_and_refuses_an_unknown_style(tmp_path: Path) -> None:
+    from typer.testing import CliRunner
+
+    from hsgm.cli.scene import app
+    from hsgm.scenes.io import load_scene
+
+    runner = CliRunner()
+    res = runner.invoke(app, ["generate", "--style", "open", "--seed", "104", "--out", str(tmp_path), "--no-navmesh"])
+    assert res.exit_code == 0, res.output
+    scene = load_scene(tmp_path / "house_open_104_1f.glb")
+    assert scene.content_hash() == house(104, 1).scene.content_hash()
+    assert (tmp_path / "house_open_104_1f.topdown.png").is_file()
+    bad = runner.invoke(app, ["generate", "--style", "loft", "--out", str(tmp_path)])
+    assert bad.exit_code != 0 and isinstance(bad.exception, ConfigError)

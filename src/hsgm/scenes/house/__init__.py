@@ -1,7 +1,9 @@
 """Procedural houses: multi-room, one- or two-storey homes with furniture of mpcat40 categories.
 
-`generate_house(seed, floors)` returns a `Scene` (internal z-up frame, metres);
-the same seed, floors and config always give the same scene (`content_hash`).
+`generate_house(seed, floors, style=...)` returns a `Scene` (internal z-up frame, metres);
+the same seed, floors, config and style always give the same scene (`content_hash`).
+This package is the "spine" style (a hallway with rooms off it, one straight flight);
+`hsgm.scenes.house_open` is the "open" style, built from this package's pieces.
 """
 
 from __future__ import annotations
