@@ -153,3 +153,22 @@ def test_the_cropped_overlap_ratio_equals_the_full_kd_tree_on_random_sets() -> N
         b = np.unique(pack_keys(rng.integers(-spread, spread, (n_b, 3)) + shift))
         for distance in (0.05, 0.1, 0.12):
             assert _overlap_ratio(a, b, 0.05, distance) == _overlap_ratio_reference(a, b, 0.05, distance)
+
+
+def test_mask_pixels_read_from_the_mask_rows_equal_the_whole_strided_mask() -> None:
+    from hsgm.mapping.semantic import _ViewPixels
+
+    cfg = SemanticConfig()
+    a = observe(HOUSE, POSE_A)
+    rng = np.random.default_rng(5)
+    for name, view in a.views.items():
+        pixels = _ViewPixels(view, cfg)
+        for _ in range(20):
+            m = np.zeros(view.depth.shape, dtype=bool)
+            r0, c0 = rng.integers(0, 470), rng.integers(0, 630)
+            m[r0 : r0 + rng.integers(1, 200), c0 : c0 + rng.integers(1, 200)] = rng.random() < 0.9
+            m &= rng.random(m.shape) < 0.7
+            s = cfg.pixel_stride
+            expected = np.flatnonzero(m[::s, ::s] & pixels.valid)
+            assert np.array_equal(pixels._strided_pixels(m), expected), name
+        assert len(pixels._strided_pixels(np.zeros(view.depth.shape, dtype=bool))) == 0

@@ -111,10 +111,21 @@ class _ViewPixels:
                 f"mask of shape {mask.shape} does not match the '{self.view.camera.name}' depth image "
                 f"{self.view.depth.shape}; segmenters must return one H x W mask per view"
             )
-        idx = np.flatnonzero(np.asarray(mask, dtype=bool)[:: self.stride, :: self.stride] & self.valid)
+        idx = self._strided_pixels(np.asarray(mask, dtype=bool))
         T = self.view.T_world_camera
         p_cam = self.rays[idx] * self.depth[idx, None]
         return p_cam @ T[:3, :3].T + T[:3, 3], self.rgb[idx].astype(np.float64)
+
+    def _strided_pixels(self, mask: npt.NDArray[np.bool_]) -> npt.NDArray[np.intp]:
+        """Flat indices into the strided image of the mask's pixels with valid depth (ascending);
+        only the strided rows between the mask's first and last row are read."""
+        s = self.stride
+        rows = np.flatnonzero(mask.any(axis=1))
+        if not len(rows):
+            return np.zeros(0, dtype=np.intp)
+        r0, r1 = -(-int(rows[0]) // s), int(rows[-1]) // s + 1
+        sub = mask[s * r0 : s * r1 : s, ::s] & self.valid[r0:r1]
+        return np.flatnonzero(sub) + r0 * self.valid.shape[1]
 
 
 def mask_points(view: View, mask: npt.NDArray[np.bool_], cfg: SemanticConfig) -> tuple[FloatArray, FloatArray]:
