@@ -18,8 +18,8 @@ def test_cpu_per_step_splits_the_process_cpu_by_hand(tmp_path: Path) -> None:
     (tmp_path / "episodes.jsonl").write_text("\n".join(json.dumps(r) for r in records) + "\n")
     phase = Phase({"episodes": 2}, wall_s=30.0, cpu_s=8.0, busy_cores=1.0, load_before=0.0, load_after=0.0, calls={})
     out = cpu_per_step(tmp_path, phase, render_cpu_s=2.0, renders=42)
-    assert out == {"steps": 40, "renders": 42, "total": 200.0, "render": 50.0, "map": 30.0, "decision": 10.0,
-                   "other": 110.0}  # map (100+300+200+600)/40, decision (50+30+20+100+60+140)/40; VQ is waiting
+    assert out == {"steps": 40, "renders": 42, "total": 200.0, "render": 50.0, "rest": 150.0, "map_wall": 30.0,
+                   "decision_wall": 10.0}  # map (100+300+200+600)/40, decision (50+30+20+100+60+140)/40; VQ waits
 
 
 def test_a_run_counts_one_render_per_step_and_reset(tmp_path: Path) -> None:
@@ -29,6 +29,6 @@ def test_a_run_counts_one_render_per_step_and_reset(tmp_path: Path) -> None:
     per_step = out["cpu_ms_per_step"]
     steps = round(out["c1"]["mean_steps"] * out["c1"]["episodes"])
     assert per_step["steps"] == steps and per_step["renders"] == steps + 1  # reset renders too
-    assert per_step["render"] > 0.0 and per_step["map"] > 0.0
-    parts = per_step["render"] + per_step["map"] + per_step["decision"] + per_step["other"]
-    assert abs(parts - per_step["total"]) <= 0.2  # the four parts are the whole (rounded to 0.1 ms each)
+    assert per_step["render"] > 0.0 and per_step["map_wall"] > 0.0
+    assert abs(per_step["render"] + per_step["rest"] - per_step["total"]) <= 0.1  # the parts are the whole (rounded)
+    assert per_step["render"] <= per_step["total"]

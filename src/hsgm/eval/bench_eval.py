@@ -13,11 +13,12 @@ workers) and the speedup bound the CPU time at concurrency 1 implies on this mac
 cores x (wall per episode at C = 1) / (CPU per episode). The machine's busy cores and load
 averages are reported beside each measurement (the machine may be shared).
 
-`cpu_ms_per_step` splits the CPU time of an environment step at concurrency 1: `render` is the
-CPU of every thread of the Embree renderer (counted by the renderers themselves), `map` the map
-update (modules IS + PU), `decision` the waypoints, BEV and path planning (WG + BR + PP; wall
-time, which at concurrency 1 is CPU time: these modules are single-threaded numpy), `other`
-the rest of the process's CPU (VLM client and the simulated server, Env stepping, Python).
+`cpu_ms_per_step` splits the CPU time of an environment step at concurrency 1: `total` is the
+process's CPU, `render` the CPU of every thread of the Embree renderer (counted by the renderers
+themselves), `rest` the difference (map, decision, VLM client and simulated server, Env, Python).
+The agent times its modules by the wall clock only, so the map update (IS + PU) and the decision
+(WG + BR + PP) come as `map_wall` and `decision_wall`: their CPU time on a quiet machine (they
+are single-threaded), more when other work takes the cores.
 """
 
 from __future__ import annotations
@@ -227,7 +228,8 @@ def bench_eval(dataset: str = "synth-r2r/val_unseen", latency_s: float = STANDAR
 
 
 def cpu_per_step(out: Path, phase: Phase, render_cpu_s: float, renders: int) -> dict[str, Any]:
-    """CPU ms per environment step of a run at concurrency 1 in this process: render, map, decision, other."""
+    """CPU ms per environment step of a run at concurrency 1 in this process: total, render, the rest; the
+    map update's and the decision's wall ms."""
     records = [json.loads(line) for line in (out / "episodes.jsonl").read_text().splitlines()]
     steps = sum(int(r["steps"]) for r in records)
     if steps == 0:
@@ -241,9 +243,8 @@ def cpu_per_step(out: Path, phase: Phase, render_cpu_s: float, renders: int) -> 
     map_ms = module_ms("IS", "PU") / steps
     decision = module_ms("WG", "BR", "PP") / steps
     return {
-        "steps": steps, "renders": renders,
-        "total": round(total, 1), "render": round(render, 1), "map": round(map_ms, 1),
-        "decision": round(decision, 1), "other": round(total - render - map_ms - decision, 1),
+        "steps": steps, "renders": renders, "total": round(total, 1), "render": round(render, 1),
+        "rest": round(total - render, 1), "map_wall": round(map_ms, 1), "decision_wall": round(decision, 1),
     }
 
 
