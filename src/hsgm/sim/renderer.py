@@ -25,6 +25,7 @@ import weakref
 from collections import OrderedDict
 from concurrent.futures import Future
 from dataclasses import dataclass
+from functools import lru_cache
 from types import ModuleType
 from typing import TYPE_CHECKING, Any, Literal
 
@@ -36,7 +37,7 @@ from hsgm.geometry.camera import T_world_camera, pixel_rays_optical
 from hsgm.scenes.model import TEXTURES, Scene
 from hsgm.sim import _raster  # type: ignore[attr-defined]
 from hsgm.sim.rig import CameraRig
-from hsgm.types import CameraSpec, FloatArray, Pose, View
+from hsgm.types import CameraSpec, Pose, View
 
 if TYPE_CHECKING:
     from hsgm.sim import _embree
@@ -243,6 +244,34 @@ def _build_open3d(scene: Scene, tables: _FaceTables, n_threads: int) -> Any:
     return raycaster
 
 
+@dataclass(frozen=True)
+class _RigRays:
+    """Base-frame pixel rays of a rig's cameras, concatenated in rig order (read-only, shared)."""
+
+    base: npt.NDArray[np.float32]  # (N, 3), scaled so optical z = 1 (t_hit = z-depth)
+    per_camera: dict[str, npt.NDArray[np.float32]]  # name -> that camera's rows of `base`
+    starts: npt.NDArray[np.int64]  # camera k owns rows starts[k] .. starts[k + 1]
+    widths: npt.NDArray[np.int32]
+    max_depth: npt.NDArray[np.float32]
+
+
+@lru_cache(maxsize=8)
+def _rig_rays(cameras: tuple[CameraSpec, ...]) -> _RigRays:
+    """Computed once per rig (a renderer per episode made them anew: ~70 ms)."""
+    from hsgm.geometry.camera import T_base_camera
+
+    parts = []
+    for spec in cameras:
+        rays = pixel_rays_optical(spec).reshape(-1, 3)
+        parts.append((rays @ T_base_camera(spec)[:3, :3].T).astype(np.float32))
+    base = np.ascontiguousarray(np.concatenate(parts))
+    base.setflags(write=False)
+    starts = np.cumsum([0] + [len(p) for p in parts]).astype(np.int64)
+    per_camera = {c.name: base[starts[k]:starts[k + 1]] for k, c in enumerate(cameras)}
+    return _RigRays(base, per_camera, starts, np.array([c.width for c in cameras], dtype=np.int32),
+                    np.array([c.max_depth_m for c in cameras], dtype=np.float32))
+
+
 # The process's BVH cache, used by renderers not given one. Renderers are made per episode by
 # code that knows nothing of BVHs (NavEnv, the evaluator's episode loop); this one documented
 # object is how the episodes of a scene share its BVH. Pass `bvh_cache=` for a private cache.
@@ -268,8 +297,9 @@ class Renderer:
         self.rig = rig or CameraRig.paper()
         self.backend: Backend = backend
         self.n_threads = n_threads
-        self._rays_base = {c.name: self._camera_rays_base(c) for c in self.rig.cameras}
-        self._n_rays = sum(len(r) for r in self._rays_base.values())
+        rig_rays = _rig_rays(self.rig.cameras)
+        self._rays_base = rig_rays.per_camera
+        self._n_rays = len(rig_rays.base)
         self._local = threading.local()  # per-thread ray buffer of rays()
         self._raycaster: Any = None  # Open3D backend
         self._bvh: _embree.Bvh | None = None  # Embree backend: the scene's shared BVH
@@ -281,11 +311,7 @@ class Renderer:
             self._stats = cache.stats
             self._bvh = self.geometry.bvh
             self._tables = self.geometry.tables
-            cams = self.rig.cameras
-            self._base_all = np.ascontiguousarray(np.concatenate([self._rays_base[c.name] for c in cams]))
-            self._starts = np.cumsum([0] + [c.width * c.height for c in cams]).astype(np.int64)
-            self._widths = np.array([c.width for c in cams], dtype=np.int32)
-            self._max_depth = np.array([c.max_depth_m for c in cams], dtype=np.float32)
+            self._rig_rays = rig_rays
         else:
             self._tables = _face_tables(scene)
             self._raycaster = _build_open3d(scene, self._tables, n_threads)
@@ -297,15 +323,6 @@ class Renderer:
         if self._bvh is None:
             raise SimulatorError(f"this renderer uses the {self.backend} backend, which has no Embree BVH")
         return self._bvh
-
-    @staticmethod
-    def _camera_rays_base(spec: CameraSpec) -> FloatArray:
-        """Pixel rays (H*W, 3) in the base frame, scaled so optical z = 1 (t_hit = z-depth)."""
-        from hsgm.geometry.camera import T_base_camera
-
-        rays = pixel_rays_optical(spec).reshape(-1, 3)
-        R = T_base_camera(spec)[:3, :3]
-        return np.ascontiguousarray((rays @ R.T).astype(np.float32))
 
     def rays(self, pose: Pose) -> npt.NDArray[np.float32]:
         """Rays (N, 6) [origin, direction] of all cameras, concatenated in rig order.
@@ -366,7 +383,7 @@ class Renderer:
         return self._render_embree(pose)
 
     def _render_embree(self, pose: Pose) -> dict[str, View]:
-        tb = self._tables
+        tb, rr = self._tables, self._rig_rays
         x, y, z = (float(v) for v in pose.position)
         cams = self.rig.cameras
         origins = np.array([[x, y, z + cam.height_m] for cam in cams], dtype=np.float32)
@@ -374,14 +391,14 @@ class Renderer:
         depth = np.empty(self._n_rays, dtype=np.float32)
         instance = np.empty(self._n_rays, dtype=np.int32)
         t0 = time.perf_counter()
-        cpu_s = self._embree_bvh().render(self._base_all, self._starts, self._widths, origins, float(pose.yaw),
-                                          self._max_depth, tb.packed_rgba, tb.texture, tb.face_instance, int(_SKY),
-                                          rgb, depth, instance, self._threads())
+        cpu_s = self._embree_bvh().render(rr.base, rr.starts, rr.widths, origins, float(pose.yaw), rr.max_depth,
+                                          tb.packed_rgba, tb.texture, tb.face_instance, int(_SKY), rgb, depth,
+                                          instance, self._threads())
         if self._stats is not None:
             self._stats.add(time.perf_counter() - t0, cpu_s)
         views: dict[str, View] = {}
         for k, cam in enumerate(cams):
-            sl = slice(int(self._starts[k]), int(self._starts[k + 1]))
+            sl = slice(int(rr.starts[k]), int(rr.starts[k + 1]))
             views[cam.name] = View(
                 camera=cam,
                 rgb=rgb[sl].reshape(cam.height, cam.width, 3),
