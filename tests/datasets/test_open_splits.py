@@ -154,3 +154,22 @@ def test_an_unnamed_scene_has_no_names_to_target() -> None:
     ds = generate_objectnav([src], ObjectNavGenConfig(episodes_per_scene=5, seed=2, by_name_fraction=0.5))
     assert len(ds) == 5 and not any("object_name" in e.extra for e in ds.episodes)
     assert not any("name" in g.extra for goals in ds.goals_by_category.values() for g in goals)
+
+
+def test_cli_generates_the_human_style(tmp_path: Path) -> None:
+    from typer.testing import CliRunner
+
+    from hsgm.cli.dataset import app
+    from hsgm.scenes.io import save_scene
+
+    glb = tmp_path / "scenes" / "synth" / "l_corridor.glb"
+    save_scene(l_corridor(), glb)
+    out = tmp_path / "out" / "val" / "val.json.gz"
+    args = ["generate", "--kind", "r2r", "--instruction-style", "human", "--scene", str(glb),
+            "--scenes-dir", str(tmp_path / "scenes"), "--episodes-per-scene", "3", "--out", str(out)]  # fmt: skip
+    res = CliRunner().invoke(app, args)
+    assert res.exit_code == 0, res.output
+    ds = load_dataset(out)
+    assert ds.kind == "r2r" and len(ds) == 3 and ds.episodes[0].scene_id == "synth/l_corridor.glb"
+    bad = CliRunner().invoke(app, ["generate", "--kind", "rxr", "--instruction-style", "human", "--out", str(out)])
+    assert isinstance(bad.exception, DatasetError) and "instruction-style" in str(bad.exception)
