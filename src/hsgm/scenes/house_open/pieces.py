@@ -439,6 +439,22 @@ def pantry_shelves(k: Kit, w: float, d: float = 0.4, h: float = 2.0) -> int:
     return iid
 
 
+def wine_rack(k: Kit, w: float = 0.6, h: float = 1.0) -> int:
+    """A lattice of cubbies (0.6 x 0.3 m face) with bottles lying in them, necks out."""
+    iid = k.new("shelving", ("brown", "black", "tan"), "wood", "wine rack")
+    t, cell = 0.02, 0.12
+    for u in np.arange(0.0, w + 1e-9, cell):
+        k.box(iid, (min(u, w - t), 0.0, 0.0), (min(u, w - t) + t, 0.3, h))
+    for z in np.arange(0.0, h + 1e-9, cell):
+        k.box(iid, (0.0, 0.0, min(z, h - t)), (w, 0.3, min(z, h - t) + t))
+    bottles = k.new("objects", ("green", "brown", "black"), "plain", "bottles")
+    for u in np.arange(cell / 2, w - cell / 2 + 1e-9, cell):
+        for z in np.arange(cell / 2, h - cell / 2 + 1e-9, cell):
+            if k.rng.random() < 0.7:
+                mesh(k, bottles, *_disc_along_v(float(u), 0.14, float(z), 0.035, 0.26), _pick(k, ("green", "brown", "black")))
+    return iid
+
+
 def bar_counter(k: Kit, w: float) -> int:
     """A bar: counter body, overhanging top at 1.05 m, bottles on a back shelf."""
     iid = k.new("counter", ("brown", "black", "white", "gray"), "wood", "bar counter")

@@ -143,14 +143,14 @@ def living_room(f: Furnisher, needs: set[str]) -> None:
     spine.living_room(f, needs)
     if f.maybe(0.85):
         _rug_under(f, first, "coffee table", 0.6)
+    if f.maybe(0.4):  # an upright piano and its bench
+        frame = f.on_wall(1.5, 1.15, 1.25, front=0.4, tries=0)
+        if frame is not None:
+            op.piano(f.kit(frame), 1.5)
     if f.maybe(0.6):  # a loveseat beside the sofa's group
         frame = f.on_wall(1.5, 0.85, 0.85)
         if frame is not None:
             pc.sofa(f.kit(frame), 1.5, 0.85, name="sofa")
-    if f.maybe(0.35):
-        frame = f.on_wall(1.5, 1.15, 1.25)
-        if frame is not None:
-            op.piano(f.kit(frame), 1.5)
     if f.maybe(0.7):
         _side_table(f)
     if f.maybe(0.4):
@@ -163,6 +163,10 @@ def living_room(f: Furnisher, needs: set[str]) -> None:
     _plants(f, int(f.rng.integers(1, 3)))
     if f.maybe(0.6):
         _clock(f)
+    if f.space.interior.area > 22.0 and f.maybe(0.25):  # a gym corner
+        frame = f.on_wall(0.55, 1.1, 1.1, front=0.4, corner=True)
+        if frame is not None:
+            op.exercise_bike(f.kit(frame))
 
 
 def _dining_set(f: Furnisher) -> bool:
@@ -185,6 +189,10 @@ def dining_room(f: Furnisher) -> None:
         frame = f.on_wall(w, 0.45, 0.85)
         if frame is not None:
             pc.cabinet(f.kit(frame), w, 0.45, 0.85, doors=3, name="sideboard")
+    if f.maybe(0.3):
+        frame = f.on_wall(0.6, 0.3, 1.0)
+        if frame is not None:
+            op.wine_rack(f.kit(frame))
     spine._pictures(f, int(f.rng.integers(1, 3)))
     _plants(f, 1)
     if f.maybe(0.5):
@@ -198,6 +206,8 @@ def kitchen(f: Furnisher, needs: set[str]) -> None:
         frame = f.on_wall(0.7, 0.7, 1.85, front=0.6, tries=0)
         if frame is not None:
             pc.fridge(f.kit(frame))
+        else:
+            needs.add("fridge")  # the pantry takes it
     if min(f.space.interior.w, f.space.interior.h) >= 3.0 and f.maybe(0.75):
         _island(f)
     _bin(f)
@@ -343,7 +353,12 @@ def game_room(f: Furnisher) -> None:
     spine._pictures(f, int(f.rng.integers(1, 3)))
 
 
-def pantry(f: Furnisher) -> None:
+def pantry(f: Furnisher, needs: set[str]) -> None:
+    if "fridge" in needs:
+        frame = f.on_wall(0.7, 0.7, 1.85, front=0.6, tries=0)
+        if frame is not None:
+            pc.fridge(f.kit(frame))
+            needs.discard("fridge")
     for side in sorted(f.space.walls, key=lambda s: -f.space.side_length(s)):
         w = min(f.space.side_length(side) - 0.05, 2.0)
         if w >= 0.6:
@@ -375,7 +390,7 @@ def entryway(f: Furnisher) -> None:
         frame = f.on_wall(1.0, 0.4, 0.5, front=0.5)
         if frame is not None:
             op.bench(f.kit(frame), 1.0)
-    frame = _corner(f, 0.5, 1.8)
+    frame = _corner(f, 0.5, 1.8) or f.on_wall(0.5, 0.5, 1.8, front=0.3)
     if frame is not None:
         op.coat_rack(f.kit(frame))
     if f.maybe(0.7):
@@ -412,6 +427,8 @@ def patio(f: Furnisher) -> None:
         op.patio_set(f.kit(frame), 0.5)
     elif (frame := f.free_standing(1.9, 1.9, 0.92, 0.4, tries=0)) is not None:
         op.patio_set(f.kit(frame), 0.4)
+    else:
+        _bistro(f, ("E", "N", "W", "S"))
     for _ in range(int(f.rng.integers(1, 3))):
         frame = f.on_wall(0.7, 1.8, 0.85, front=0.3)
         if frame is not None:
@@ -423,13 +440,18 @@ def patio(f: Furnisher) -> None:
     _plants(f, int(f.rng.integers(1, 3)), 0.45, 0.7)
 
 
-def balcony(f: Furnisher) -> None:
-    frame = f.on_wall(1.5, 0.6, 0.92, front=0.4, sides=("N", "E", "W"), tries=0)
-    if frame is not None:  # a bistro set along the railing: a small round table between two chairs
+def _bistro(f: Furnisher, sides: tuple[str, ...]) -> None:
+    """A bistro set along an edge: a small round table between two chairs."""
+    frame = f.on_wall(1.5, 0.6, 0.92, front=0.4, sides=sides, tries=0)
+    if frame is not None:
         k = f.kit(frame)
         op.round_table(k, 0.75, 0.3, 0.28, 0.72, "patio table")
         pc.chair(k, 0.25, 0.3, "-u", colors=("white", "black", "gray"), name="patio chair")
         pc.chair(k, 1.25, 0.3, "+u", colors=("white", "black", "gray"), name="patio chair")
+
+
+def balcony(f: Furnisher) -> None:
+    _bistro(f, ("N", "E", "W"))
     w = min(1.2, f.space.interior.w - 0.4)
     frame = f.on_wall(w, 0.35, 0.9, front=0.3) if w >= 0.6 else None
     if frame is not None:
@@ -458,7 +480,7 @@ def _ceiling_light(f: Furnisher, room_type: str) -> None:
 PROGRAMMES: dict[str, Callable[[Furnisher], None]] = {
     "bedroom": bedroom, "dining room": dining_room, "bathroom": bathroom, "office": office,
     "laundry room": laundry_room, "closet": closet, "landing": landing, "hallway": landing,
-    "gym": gym, "game room": game_room, "library": library, "pantry": pantry, "entryway": entryway,
+    "gym": gym, "game room": game_room, "library": library, "entryway": entryway,
     "patio": patio, "balcony": balcony,
 }
 OUTDOOR = ("patio", "balcony")
@@ -468,7 +490,8 @@ def furnish_open(canvas: Canvas, rng: np.random.Generator, s: OpenSpace, room_id
                  density: float, needs: set[str]) -> None:
     """Furnish one cell by its room type's programme, then dress the surfaces in it.
 
-    `needs` holds what the storey still lacks ("dining": a table to eat at).
+    `needs` holds what the storey still lacks ("dining": a table to eat at; "fridge": one
+    the kitchen had no wall for, which the pantry takes).
     """
     if density <= 0.0:
         return
@@ -478,6 +501,8 @@ def furnish_open(canvas: Canvas, rng: np.random.Generator, s: OpenSpace, room_id
         kitchen(f, needs)
     elif s.type == "living room":
         living_room(f, needs)
+    elif s.type == "pantry":
+        pantry(f, needs)
     else:
         PROGRAMMES[s.type](f)
     if s.type not in OUTDOOR:
