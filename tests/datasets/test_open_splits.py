@@ -121,7 +121,7 @@ def test_objectnav_targets_by_name_round_trip(named: SceneSource, tmp_path: Path
     chairs = [g.extra["name"] for g in ds.goals_by_category["named_room.glb_chair"]]
     assert sorted(chairs) == ["armchair", "armchair", "dining chair", "dining chair"]
     for e in by_name:
-        assert e.object_category in ("chair", "sofa")
+        assert e.object_category == "chair"  # the sofa goes by one name: a name would not narrow it
         assert e.goals and all(names[str(g.object_id)] == e.extra["object_name"] for g in e.goals)
     path = save_dataset(ds, tmp_path / "val" / "val.json.gz")
     back = load_dataset(path)

@@ -49,7 +49,7 @@ class ObjectNavGenConfig:
     cross_floor_fraction: float = 0.3  # on multi-floor scenes (>= 0.2 required)
     max_tries_factor: int = 20
     seed: int = 0
-    by_name_fraction: float = 0.0  # share of episodes whose target is a fine-grained name, not the category
+    by_name_fraction: float = 0.0  # chance an episode's target is a fine-grained name (its category has two or more)
     view: ViewPointConfig = field(default_factory=ViewPointConfig)
 
     def validate(self) -> None:
@@ -149,9 +149,13 @@ def _scene_episodes(
 
 
 def _by_name(objs: tuple[ObjectGoal, ...], rng: np.random.Generator) -> tuple[tuple[ObjectGoal, ...], str | None]:
-    """The objects of one fine-grained name drawn among those present, and the name (None: none named)."""
+    """The objects of one fine-grained name drawn among those present, and the name.
+
+    Only where the category's objects go by two names or more does a name narrow the
+    target; otherwise (None) the episode stays a category target.
+    """
     names = sorted({str(g.extra["name"]) for g in objs if "name" in g.extra})
-    if not names:
+    if len(names) < 2:
         return objs, None
     name = names[int(rng.integers(len(names)))]
     return tuple(g for g in objs if g.extra.get("name") == name), name

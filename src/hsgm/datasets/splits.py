@@ -9,7 +9,7 @@ or a path to a VLN-CE file (`resolve_dataset`).
 The `-open` splits use the open-style houses (open-plan zones, named objects, more
 room types): `synth-r2r-open/val_unseen` (houses 0-11, human-style instructions),
 `synth-r2r-open/train` (houses 12-19, for development) and `synth-objectnav-open/val`
-(half its targets by fine-grained name). They carry their own generator version, so
+(its targets by fine-grained name where a category has several, else by category). They carry their own generator version, so
 changing them never rebuilds (or changes) the splits above.
 """
 
@@ -82,7 +82,7 @@ BUILTIN_SPLITS: dict[str, BuiltinSplit] = {
         BuiltinSplit("synth-r2r-open/train", "r2r", tuple(range(12, 20)), 40, 22, "train.json.gz",
                      family="open", style="human", cross_floor=0.35),
         BuiltinSplit("synth-objectnav-open/val", "objectnav", tuple(range(12)), 10, 23, "val.json.gz",
-                     family="open", by_name=0.5),
+                     family="open", by_name=0.7),
     )
 }  # fmt: skip
 
