@@ -233,7 +233,7 @@ def bedroom(f: Furnisher) -> None:
         frame = f.on_wall(w, 0.32, 1.9)
         if frame is not None:
             pc.shelving(f.kit(frame), w, 0.32, 1.9, name="bookshelf")
-    _plants(f, int(f.rng.integers(0, 2)))
+    _plants(f, int(f.rng.integers(1, 3)))
     if f.maybe(0.5):
         _bin(f)
     if f.maybe(0.4):
@@ -243,6 +243,8 @@ def bedroom(f: Furnisher) -> None:
 def bathroom(f: Furnisher) -> None:
     spine.bathroom(f)
     _bin(f)
+    if f.maybe(0.6):
+        _plants(f, 1, 0.3, 0.4)
     if f.maybe(0.7):
         _mat(f, 0.8, 0.55, "rug")
 
@@ -413,7 +415,9 @@ def landing(f: Furnisher) -> None:
         frame = f.on_wall(w, 0.32, 1.9, front=0.6)
         if frame is not None:
             pc.shelving(f.kit(frame), w, 0.32, 1.9, name="bookshelf")
-    _plants(f, int(f.rng.integers(0, 2)), 0.3, 0.45)
+    _plants(f, int(f.rng.integers(1, 3)), 0.3, 0.45)
+    if f.maybe(0.5):
+        _clock(f)
     r = _free_area(f, clear_of_furniture=True, smallest=0.7)
     if r is not None and f.maybe(0.6):
         cx, cy = r.center
