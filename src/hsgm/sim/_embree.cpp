@@ -136,39 +136,15 @@ class Bvh {
 
     device_ = rtcNewDevice("verbose=0");
     if (!device_) check(nullptr, "rtcNewDevice");
-    scene_ = rtcNewScene(device_);
-    rtcSetSceneFlags(scene_, RTC_SCENE_FLAG_ROBUST);  // watertight edges, as Open3D's RaycastingScene
-    rtcSetSceneBuildQuality(scene_, q);
-    check(device_, "rtcNewScene");
-    if (n_faces_ > 0) {
-      RTCGeometry geom = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
-      rtcSetGeometryBuildQuality(geom, q);
-      // Embree-owned buffers (padded for its vector loads): the BVH outlives the arrays it came from.
-      auto* vb = static_cast<float*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
-                                                              3 * sizeof(float), n_vertices));
-      auto* ib = static_cast<uint32_t*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
-                                                                 3 * sizeof(uint32_t), n_faces_));
-      check(device_, "rtcSetNewGeometryBuffer");
-      std::memcpy(vb, vertices.data(), sizeof(float) * 3 * n_vertices);
-      std::memcpy(ib, faces.data(), sizeof(uint32_t) * 3 * n_faces_);
-      rtcCommitGeometry(geom);
-      rtcAttachGeometry(scene_, geom);
-      rtcReleaseGeometry(geom);
-      check(device_, "geometry commit");
+    try {
+      build(vertices, faces, q);
+    } catch (...) {  // the destructor of a half-made object does not run
+      release();
+      throw;
     }
-    {
-      py::gil_scoped_release release;
-      const auto t0 = std::chrono::steady_clock::now();
-      rtcCommitScene(scene_);
-      build_ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    }
-    check(device_, "rtcCommitScene (BVH build)");
   }
 
-  ~Bvh() {
-    if (scene_) rtcReleaseScene(scene_);
-    if (device_) rtcReleaseDevice(device_);
-  }
+  ~Bvh() { release(); }
 
   Bvh(const Bvh&) = delete;
   Bvh& operator=(const Bvh&) = delete;
@@ -187,7 +163,7 @@ class Bvh {
     if (r.shape(1) != 6 || t.shape(0) != n || face.shape(0) != n)
       throw std::invalid_argument("intersect: rays must be N x 6, t_out and face_out N");
     constexpr int64_t kTile = 4096;
-    py::gil_scoped_release release;
+    py::gil_scoped_release nogil;
     run_tiles((n + kTile - 1) / kTile, n_threads, [&](int64_t tile) {
       RTCIntersectContext ctx;
       rtcInitIntersectContext(&ctx);
@@ -246,7 +222,7 @@ class Bvh {
     const Shader shade{face_rgba.data(), face_texture.data(), face_instance.data(), n_faces_, sky,
                        rgb_out.mutable_data(), depth_out.mutable_data(), instance_out.mutable_data()};
     const float c = std::cos(yaw), s = std::sin(yaw);
-    py::gil_scoped_release release;
+    py::gil_scoped_release nogil;
     return run_tiles(static_cast<int64_t>(tile_cam.size()), n_threads, [&](int64_t tile) {
       const int64_t k = tile_cam[tile], row0 = tile_row[tile], width = w(k), start = st(k);
       const int64_t rows = std::min(kTileRows, (st(k + 1) - start) / width - row0);
@@ -280,6 +256,44 @@ class Bvh {
   }
 
  private:
+  void build(const carray<float>& vertices, const carray<uint32_t>& faces, RTCBuildQuality q) {
+    const py::ssize_t n_vertices = vertices.shape(0);
+    scene_ = rtcNewScene(device_);
+    rtcSetSceneFlags(scene_, RTC_SCENE_FLAG_ROBUST);  // watertight edges, as Open3D's RaycastingScene
+    rtcSetSceneBuildQuality(scene_, q);
+    check(device_, "rtcNewScene");
+    if (n_faces_ > 0) {
+      RTCGeometry geom = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
+      rtcSetGeometryBuildQuality(geom, q);
+      // Embree-owned buffers (padded for its vector loads): the BVH outlives the arrays it came from.
+      auto* vb = static_cast<float*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+                                                              3 * sizeof(float), n_vertices));
+      auto* ib = static_cast<uint32_t*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                                                 3 * sizeof(uint32_t), n_faces_));
+      check(device_, "rtcSetNewGeometryBuffer");
+      std::memcpy(vb, vertices.data(), sizeof(float) * 3 * n_vertices);
+      std::memcpy(ib, faces.data(), sizeof(uint32_t) * 3 * n_faces_);
+      rtcCommitGeometry(geom);
+      rtcAttachGeometry(scene_, geom);
+      rtcReleaseGeometry(geom);
+      check(device_, "geometry commit");
+    }
+    {
+      py::gil_scoped_release nogil;
+      const auto t0 = std::chrono::steady_clock::now();
+      rtcCommitScene(scene_);
+      build_ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    }
+    check(device_, "rtcCommitScene (BVH build)");
+  }
+
+  void release() {
+    if (scene_) rtcReleaseScene(scene_);
+    if (device_) rtcReleaseDevice(device_);
+    scene_ = nullptr;
+    device_ = nullptr;
+  }
+
   RTCDevice device_ = nullptr;
   RTCScene scene_ = nullptr;
   int64_t n_faces_ = 0;
