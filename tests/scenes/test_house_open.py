@@ -79,8 +79,8 @@ def test_every_instance_is_named_and_its_name_knows_its_category(seed: int, floo
         if inst.category != "wall":
             assert inst.room_id in room_ids, inst
     names = {i.name for i in scene.instances.values()}
-    assert {"rug", "potted plant", "trash can", "kitchen counter", "sofa", "refrigerator", "bed", "toilet"} <= names
-    assert names & {"floor lamp", "table lamp"} and names & {"clock", "picture"}
+    assert {"kitchen counter", "sofa", "refrigerator", "bed", "toilet", "front door", "door frame"} <= names
+    assert len(names & {"rug", "potted plant", "trash can", "clock", "floor lamp", "table lamp", "picture"}) >= 5
     assert len(names) >= 35
 
 

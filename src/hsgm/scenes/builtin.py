@@ -21,7 +21,7 @@ BUILTIN_HOUSES: tuple[tuple[int, int], ...] = (
     (1, 2), (2, 1), (3, 1), (4, 2), (5, 1), (6, 1), (7, 2), (8, 1), (9, 2), (10, 1), (11, 1), (12, 2),
 )  # (seed, floors); 5 of 12 have two floors
 
-OPEN_GENERATOR_VERSION = 5  # the open style's version: bump when its output changes
+OPEN_GENERATOR_VERSION = 6  # the open style's version: bump when its output changes
 BUILTIN_OPEN_HOUSES: tuple[tuple[int, int], ...] = (
     (101, 2), (102, 1), (103, 2), (104, 1), (105, 2), (106, 2), (107, 1), (108, 2), (109, 1), (110, 2),
     (111, 2), (112, 1),

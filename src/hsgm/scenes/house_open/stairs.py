@@ -96,7 +96,9 @@ def hall_size(cfg: HouseConfig, shape: str) -> tuple[float, float]:
     n1 = (n - 1) // 2
     if shape == "L":
         n2 = n - 1 - n1
-        return (round(t + APPROACH + n1 * run + w + 0.02, 2), round(t / 2 + w + n2 * run + 0.45, 2))
+        # the second flight climbs across the hall: leave APPROACH of floor past its top, so the
+        # hall's two sides (the lower flight's side and the far side) stay joined on the floor
+        return (round(t + APPROACH + n1 * run + w + 0.02, 2), round(t / 2 + w + n2 * run + APPROACH, 2))
     return (round(t + APPROACH + n1 * run + w + 0.02, 2), round(t + 2 * w + GAP + APPROACH, 2))
 
 
