@@ -465,7 +465,7 @@ def _toward(ctx: _Ctx, s0: float) -> list[_Part]:
     heading = ctx.walk.heading(s0 + 0.3, s1)
     room_id = _room_id(ctx, start)
     straight = [_Part(hp.STRAIGHT, 0.25, s0 + 0.2, "straight")] if s1 - s0 >= 4.0 else []
-    for _, lm in _near_objects(ctx, start, room_id, 8.0):
+    for _, lm in _near_objects(ctx, start, room_id, 8.0) if room_id is not None else []:
         to = ctx.facts.centre(lm)[:2] - start[:2]
         reached = float(box_distance_xy(ctx.walk.at(s1)[None], ctx.facts.box(lm)[None])[0, 0]) < 2.5
         if reached and float(np.linalg.norm(to)) >= 2.0 and _angle(heading, to) <= 20.0 and lm.category not in rel.FLAT:
@@ -488,7 +488,7 @@ def _turn_where(ctx: _Ctx, e: RouteEvent, d: str) -> list[str]:
             out += _fmt(hp.TURN_TOP if way == "up" else hp.TURN_BOTTOM, dir=d)
     if e.near_door:
         out += _fmt(hp.TURN_DOOR, dir=d)
-    lm = _object_at(ctx, p, room_id, 1.0)
+    lm = _object_at(ctx, p, room_id, 1.0) if room_id is not None else None  # seen from inside its room
     for name in refer(ctx, lm, p) if lm is not None else []:
         out += _fmt(hp.TURN_AT, dir=d, obj=name)
     return out
@@ -561,7 +561,8 @@ def _object_goals(ctx: _Ctx, g: FloatArray, room_id: int | None) -> list[_Goal]:
     """Goals by an object near the goal, one per relation, each object drawn among those it holds for."""
     heading = ctx.walk.heading(ctx.walk.length - 1.0, ctx.walk.length)
     by_rel: dict[str, list[list[str]]] = {}
-    for d, lm in [x for x in _near_objects(ctx, g, room_id, 1.6) if x[1].category not in SMALL][:4]:
+    near = _near_objects(ctx, g, room_id, 1.6) if room_id is not None else []
+    for d, lm in [x for x in near if x[1].category not in SMALL][:4]:
         name = refer(ctx, lm, g)
         if not name:
             continue
@@ -597,7 +598,7 @@ def _goal_room_suffix(ctx: _Ctx, room_id: int | None) -> str:
 
 def _goal_side_suffix(ctx: _Ctx, g: FloatArray, room_id: int | None, heading: FloatArray) -> str:
     """' with the mirror on your left': a second landmark within 2 m, clearly to one side at the stop."""
-    for _, lm in _near_objects(ctx, g, room_id, 2.0)[1:3]:
+    for _, lm in _near_objects(ctx, g, room_id, 2.0)[1:3] if room_id is not None else []:
         names = refer(ctx, lm, g)
         to = ctx.facts.centre(lm)[:2] - g[:2]
         angle = _angle(heading, to)

@@ -9,8 +9,9 @@ or a path to a VLN-CE file (`resolve_dataset`).
 The `-open` splits use the open-style houses (open-plan zones, named objects, more
 room types): `synth-r2r-open/val_unseen` (houses 0-11, human-style instructions),
 `synth-r2r-open/train` (houses 12-19, for development) and `synth-objectnav-open/val`
-(its targets by fine-grained name where a category has several, else by category). They carry their own generator version, so
-changing them never rebuilds (or changes) the splits above.
+(targets by fine-grained name where a category has several names, else by category).
+They carry their own generator version, so changing them never rebuilds (or changes)
+the splits above.
 """
 
 from __future__ import annotations
