@@ -73,7 +73,7 @@ def map_(
     steps: Annotated[int, typer.Option(min=20, help="timed steps")] = 120,
     memory_steps: Annotated[int, typer.Option(min=50, help="steps mapped before measuring memory")] = 500,
     compare: Annotated[bool, typer.Option("--compare", help="bench the largest two-floor spine and open houses "
-                                                            "(or --scene and the open house) in one run, one JSON")] = False,
+                                                            "(or --scene and the other style's) in one run, one JSON")] = False,
     json_out: Annotated[bool, typer.Option("--json", help="print JSON (always on)")] = True,
 ) -> None:
     """Map-stack latency per module (IS, PU, WG, BR, PP) on a replayed trajectory; map memory."""
@@ -84,7 +84,9 @@ def map_(
     if not compare:
         print_json(bm.bench_map(bench_scene(scene or "spine"), steps=steps, memory_steps=memory_steps))
         return
-    specs = {scene or "spine": bench_scene(scene or "spine"), "open": bench_scene("open")}
+    first = scene or "spine"
+    other = "spine" if first == "open" else "open"
+    specs = {first: bench_scene(first), other: bench_scene(other)}
     print_json(bm.compare(specs, steps=steps, memory_steps=memory_steps))
 
 
