@@ -15,19 +15,11 @@ if TYPE_CHECKING:
 app = typer.Typer(no_args_is_help=True)
 
 
-def default_bench_scene() -> str:
-    """The built-in two-floor house with the most triangles (houses are generated on first use)."""
-    from hsgm.scenes.builtin import BUILTIN_HOUSES, builtin_house
-
-    two_floor = [i for i, (_, floors) in enumerate(BUILTIN_HOUSES) if floors == 2]
-    return f"house:{max(two_floor, key=lambda i: len(builtin_house(i).faces))}"
-
-
 @app.command("sim")
 def sim(
-    scene: Annotated[str | None, typer.Option(help="scene (file, sample:<name>, house:<index>); default: largest built-in two-floor house")] = None,
-    style: Annotated[str, typer.Option(help="without --scene: spine (the default house) or open (the first "
-                                            "built-in open-style house, two floors)")] = "spine",
+    scene: Annotated[str | None, typer.Option(help="scene file, sample:<name>, house:<i>, open:<i> (built-in open-style "
+                                                   "house), spine / open (largest two-floor house of the style, as "
+                                                   "bench map); default: spine")] = None,
     repeats: Annotated[int, typer.Option(min=5, help="timed repeats per measurement")] = 20,
     json_out: Annotated[bool, typer.Option("--json", help="print JSON (always on)")] = True,
 ) -> None:
@@ -35,16 +27,8 @@ def sim(
     from hsgm.sim.bench import bench_sim
     from hsgm.sim.renderer import limit_blas_threads
 
-    if style not in ("spine", "open"):
-        raise ConfigError(f"--style must be spine or open, got {style!r}")
     limit_blas_threads()
-    if scene is None and style == "open":
-        from hsgm.scenes.builtin import builtin_open_house
-
-        chosen = builtin_open_house(0)
-    else:
-        chosen = resolve_scene(scene or default_bench_scene())
-    print_json(bench_sim(chosen, repeats=repeats))
+    print_json(bench_sim(bench_scene(scene or "spine"), repeats=repeats))
 
 
 def bench_scene(spec: str) -> Scene:
