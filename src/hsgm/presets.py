@@ -23,6 +23,7 @@ from hsgm.agent.config import AgentConfig
 from hsgm.control.config import ControlConfig
 from hsgm.errors import ConfigError
 from hsgm.eval.experiment import ExperimentConfig
+from hsgm.eval.runner import RunConfig
 from hsgm.mapping.bev import BevChannels
 from hsgm.planning.vlm import VLMSettings
 from hsgm.sim.env import EnvConfig
@@ -33,7 +34,7 @@ PAPER_VLM = VLMSettings(model="gpt-5")  # the paper's VLM in all its experiments
 
 def _paper() -> ExperimentConfig:
     env = EnvConfig(action_space="polar", max_steps=200)
-    return ExperimentConfig(env=env, planner=PAPER_VLM)
+    return ExperimentConfig(env=env, planner=PAPER_VLM, run=RunConfig(objectnav_success_m=0.3))
 
 
 def _vlnce_standard() -> ExperimentConfig:

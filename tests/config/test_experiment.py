@@ -57,7 +57,8 @@ def test_presets_differ_where_they_say() -> None:
             standard.env.max_steps) == ("vlnce", 0.25, 15.0, 500)
     assert isinstance(ours.planner, HeuristicConfig) and ours == ExperimentConfig()
     assert changed_fields(paper, standard) == ["env.action_space", "env.max_steps",
-                                               "agent.control.follower.motion.action_space"]
+                                               "agent.control.follower.motion.action_space", "run.objectnav_success_m"]
+    assert paper.run.objectnav_success_m == 0.3 and standard.run.objectnav_success_m == 0.1
 
 
 def test_ablations_apply_on_a_base() -> None:

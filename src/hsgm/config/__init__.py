@@ -4,7 +4,7 @@ The experiment's own tree (`ExperimentConfig`) lives with the evaluator
 (`hsgm.eval.experiment`); its presets in `hsgm.presets`.
 """
 
-from hsgm.config.overrides import apply_overrides, coerce, parse_assignment, set_path
+from hsgm.config.overrides import apply_overrides, coerce, parse_assignment, replace_path, set_path
 from hsgm.config.render import field_docs, leaves, to_data, to_json, to_toml
 
 __all__ = [
@@ -13,6 +13,7 @@ __all__ = [
     "field_docs",
     "leaves",
     "parse_assignment",
+    "replace_path",
     "set_path",
     "to_data",
     "to_json",

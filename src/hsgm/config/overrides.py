@@ -49,6 +49,18 @@ def set_path(root: T, path: tuple[str, ...], raw: str) -> T:
     return typing.cast(T, _set(root, path, raw, ()))
 
 
+def replace_path(root: T, path: tuple[str, ...], value: Any) -> T:
+    """`root` with the field at `path` replaced by `value` as it is (no conversion from text); the
+    groups on the way are rebuilt, so their checks run and their errors pass through unchanged."""
+    if not path:
+        return typing.cast(T, value)
+    node: Any = root
+    head = path[0]
+    if not dataclasses.is_dataclass(node) or isinstance(node, type) or head not in field_types(type(node)):
+        raise ConfigError(f"no setting '{'.'.join(path)}' under {type(node).__name__}")
+    return typing.cast(T, dataclasses.replace(node, **{head: replace_path(getattr(node, head), path[1:], value)}))
+
+
 def field_types(cls: type) -> dict[str, Any]:
     """The resolved annotation of every dataclass field of `cls`."""
     hints = typing.get_type_hints(cls)

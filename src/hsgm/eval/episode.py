@@ -41,6 +41,7 @@ class EpisodeSettings:
     """How each episode is run (shared by every worker)."""
 
     planner: str = "heuristic"  # heuristic | oracle | vlm
+    planner_config: Any = None  # the heuristic's or the oracle's own config (None: its defaults); the VLM's is `vlm`
     segmenter: str = "gt"  # gt | yoloe
     segmenter_kwargs: dict[str, Any] = field(default_factory=dict)
     agent: AgentConfig = field(default_factory=AgentConfig)
@@ -186,7 +187,8 @@ def _build_agent(scene_loaded: LoadedScene, settings: EpisodeSettings,
     segmenter = make_segmenter(settings.segmenter, **seg_kwargs)
     spec = planner_spec(settings.planner)
     vlm = replace(settings.vlm, cot=settings.agent.cot)
-    kwargs: dict[str, Any] = {"config": vlm} if isinstance(vlm, spec.config) else {}
+    own = next((c for c in (settings.planner_config, vlm) if isinstance(c, spec.config)), None)
+    kwargs: dict[str, Any] = {} if own is None else {"config": own}
     planner = make_planner(settings.planner, privileged=privileged() if spec.privileged else None, **kwargs)
     config = replace(settings.agent, tracker=spec.tracker(settings.agent.tracker))
     return HSGMAgent(config, planner, segmenter)

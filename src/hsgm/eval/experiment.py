@@ -16,9 +16,10 @@ from dataclasses import dataclass, field, replace
 from typing import Any
 
 from hsgm.agent.config import AgentConfig
-from hsgm.config import apply_overrides, to_data, to_json, to_toml
+from hsgm.config import apply_overrides, replace_path, to_data, to_json, to_toml
 from hsgm.control.config import MotionConfig
 from hsgm.errors import ConfigError
+from hsgm.eval.episode import EpisodeSettings
 from hsgm.eval.runner import RunConfig
 from hsgm.perception.factory import SegmenterConfig
 from hsgm.planning.heuristic import HeuristicConfig
@@ -64,7 +65,7 @@ class ExperimentConfig:
     def with_planner(self, name: str) -> ExperimentConfig:
         """This tree with the planner `name` in its default config (kept when it is that kind already)."""
         if name not in PLANNER_CONFIGS:
-            raise ConfigError(f"unknown planner {name!r}: choose one of {', '.join(PLANNER_CONFIGS)}")
+            raise ConfigError(f"--planner {name!r} is unknown: choose one of {', '.join(PLANNER_CONFIGS)}")
         return self if self.planner_name == name else replace(self, planner=PLANNER_CONFIGS[name]())
 
     def with_overrides(self, assignments: Sequence[str]) -> ExperimentConfig:
@@ -81,6 +82,26 @@ class ExperimentConfig:
                     raise ConfigError(f"--set {key}: derived from another setting; {what}")
             tree = apply_overrides(tree, [text])
         return tree
+
+    def with_values(self, values: Mapping[str, Any]) -> ExperimentConfig:
+        """This tree with typed values set at dotted paths (the CLI's shortcut flags); None skips a path."""
+        tree = self
+        for path, value in values.items():
+            if value is not None:
+                tree = replace_path(tree, tuple(path.split(".")), value)
+        return tree
+
+    def episode_settings(self) -> EpisodeSettings:
+        """What each worker runs an episode with: the tree's parts, the planner by name and config."""
+        vlm = self.planner if isinstance(self.planner, VLMSettings) else VLMSettings()
+        own = None if isinstance(self.planner, VLMSettings) else self.planner
+        run = self.run
+        return EpisodeSettings(
+            planner=self.planner_name, planner_config=own, segmenter=self.segmenter.kind,
+            segmenter_kwargs=self.segmenter.factory_kwargs(), agent=self.agent, env=self.env, vlm=vlm,
+            scenes_dir=run.scenes_dir, episode_time_limit_s=run.episode_time_limit_s,
+            objectnav_success_m=run.objectnav_success_m, save_images=run.save_images, dataset_name=run.dataset,
+        )
 
     def to_data(self) -> dict[str, Any]:
         """Plain data (JSON types), the planner's group with its `kind`."""

@@ -28,6 +28,7 @@ from hsgm.datasets.dataset import Dataset
 from hsgm.datasets.splits import load_named
 from hsgm.errors import ConfigError
 from hsgm.eval.episode import EpisodeSettings, run_episode
+from hsgm.eval.metrics import OBJECTNAV_SUCCESS_DISTANCE_M
 from hsgm.eval.records import EpisodeRecord
 from hsgm.eval.results import ResultsLog
 from hsgm.eval.run_dir import (
@@ -56,6 +57,11 @@ class RunConfig:
     limit: int | None = None  # the first N episodes only (after `every`)
     every: int = 1  # every K-th episode of the split (a sample spread over its scenes)
     progress: bool = True  # a progress bar with ETA and running SR
+    dataset: str = "synth-r2r/val_unseen"  # a built-in split name or a VLN-CE file
+    scenes_dir: Path | None = None  # where episode scene_ids resolve (None: the built-in data directory)
+    episode_time_limit_s: float = 1800.0  # wall-clock limit per episode (s)
+    objectnav_success_m: float = OBJECTNAV_SUCCESS_DISTANCE_M  # ObjectNav success distance: habitat 0.1 m, paper 0.3 m
+    save_images: bool = True  # write the decision images and video frames under RUN_DIR/episodes/<id>/
 
     def __post_init__(self) -> None:
         if self.workers < 1 or self.concurrency < 1:
@@ -74,8 +80,10 @@ def select_episodes(dataset: Dataset, limit: int | None, every: int = 1) -> tupl
     return sample if limit is None else sample[:limit]
 
 
-def run_evaluation(dataset_spec: str, settings: EpisodeSettings, run: RunConfig, out: Path) -> dict[str, Any]:
+def run_evaluation(dataset_spec: str, settings: EpisodeSettings, run: RunConfig, out: Path,
+                   config: dict[str, Any] | None = None) -> dict[str, Any]:
     """Evaluate and write episodes.jsonl, summary.json and summary.md under `out`; returns the summary.
+    `config`: the resolved experiment tree the settings came from, kept in run.json.
 
     Raises `HsgmError` before the first episode for a set-up error, a run directory another run
     holds, or a resume with other settings.
@@ -89,7 +97,7 @@ def run_evaluation(dataset_spec: str, settings: EpisodeSettings, run: RunConfig,
         resolved = resolved_settings(dataset_spec, settings)
         previous = check_resume(out, resolved) if run.resume and log.records() else None
         settings = _with_run_dir(settings, out, dataset_spec)
-        _write_run_file(out, dataset_spec, settings, run, resolved, previous)
+        _write_run_file(out, dataset_spec, settings, run, resolved, previous, config)
         todo = [e for e in episodes if not log.is_done(e.episode_id)]
         _run_all(todo, dataset, settings, run, log, done=len(episodes) - len(todo))
         wanted = {e.episode_id for e in episodes}
@@ -168,7 +176,7 @@ def _jsonable(value: Any) -> Any:
 
 
 def _write_run_file(out: Path, dataset_spec: str, settings: EpisodeSettings, run: RunConfig,
-                    resolved: dict[str, Any], previous: dict[str, Any] | None) -> None:
+                    resolved: dict[str, Any], previous: dict[str, Any] | None, config: dict[str, Any] | None) -> None:
     """RUN_DIR/run.json: what was run and its settings fingerprint (VLM settings redacted: no key
     is ever written); a resumed run keeps its first start and lists its resumptions."""
     now = time.strftime("%Y-%m-%dT%H:%M:%S%z")
@@ -176,6 +184,8 @@ def _write_run_file(out: Path, dataset_spec: str, settings: EpisodeSettings, run
             "scenes_dir": str(settings.scenes_dir) if settings.scenes_dir else None,
             "vlm": _jsonable(settings.vlm.redacted()), "run": _jsonable(run), "env": _jsonable(settings.env),
             "fingerprint": fingerprint_entry(resolved), "started": now}
+    if config is not None:
+        data["config"] = config
     if previous is not None:
         data |= {"started": previous.get("started", now), "resumed": [*previous.get("resumed", []), now]}
     write_run_file(out, data)

@@ -32,7 +32,7 @@ class SegmenterConfig:
 
     def __post_init__(self) -> None:
         if self.kind not in SEGMENTERS:
-            raise ConfigError(f"unknown segmenter '{self.kind}': choose one of {sorted(SEGMENTERS)}")
+            raise ConfigError(f"--segmenter {self.kind!r} is unknown: choose one of {', '.join(sorted(SEGMENTERS))}")
         if self.min_pixels < 1:
             raise ConfigError(f"SegmenterConfig.min_pixels must be >= 1, got {self.min_pixels}")
 
