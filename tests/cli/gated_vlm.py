@@ -16,7 +16,7 @@ from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
-from hsgm.planning.mock_server import MockReply, MockVLMServer, simulated_vlm_responder
+from hsgm.testing.mock_server import MockReply, MockVLMServer, simulated_vlm_responder
 
 HOLD_LIMIT_S = 600.0  # a held request gives up after this (a broken test must not hang forever)
 KEY_ENV = "HSGM_TEST_VLM_KEY"

@@ -17,14 +17,14 @@ from hsgm.eval.episode import EpisodeSettings
 from hsgm.eval.ray_runner import _Dispatch
 from hsgm.eval.records import EpisodeRecord
 from hsgm.eval.runner import RunConfig, run_evaluation
-from hsgm.planning.mock_server import (
+from hsgm.planning.vlm import VLMSettings
+from hsgm.sim.env import EnvConfig
+from hsgm.testing.mock_server import (
     MockVLMServer,
     instruction_of,
     is_decomposition_request,
     simulated_vlm_responder,
 )
-from hsgm.planning.vlm import VLMSettings
-from hsgm.sim.env import EnvConfig
 from hsgm.types import Episode
 from tests.eval.tiny_dataset import write_tiny_dataset
 

@@ -19,9 +19,9 @@ from hsgm.errors import ConfigError
 from hsgm.eval.episode import EpisodeSettings, safe_episode_dir
 from hsgm.eval.run_dir import LOCK_FILE, RunDirBusyError, RunLock, fingerprint, resolved_settings
 from hsgm.eval.runner import RunConfig, run_evaluation
-from hsgm.planning.mock_server import MockReply, MockVLMServer, simulated_vlm_responder
 from hsgm.planning.vlm import VLMSettings
 from hsgm.sim.env import EnvConfig
+from hsgm.testing.mock_server import MockReply, MockVLMServer, simulated_vlm_responder
 from tests.cli.gated_vlm import KEY_ENV, child_env, eval_command, gated_server, vlm_flags
 from tests.eval.tiny_dataset import ROUTES, write_tiny_dataset
 

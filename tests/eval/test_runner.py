@@ -14,8 +14,8 @@ import pytest
 
 from hsgm.eval.episode import EpisodeSettings
 from hsgm.eval.runner import RunConfig, run_evaluation
-from hsgm.planning.mock_server import MockReply, MockVLMServer
 from hsgm.planning.vlm import VLMSettings
+from hsgm.testing.mock_server import MockReply, MockVLMServer
 from tests.cli.gated_vlm import child_env, eval_command, gated_server, vlm_flags
 from tests.eval.tiny_dataset import ROUTES, write_tiny_dataset
 

@@ -13,8 +13,8 @@ from hsgm.errors import ConfigError, PlannerError
 from hsgm.eval.episode import EpisodeSettings, run_episode
 from hsgm.eval.runner import RunConfig, run_evaluation
 from hsgm.eval.scenes import SceneCache
-from hsgm.planning.mock_server import MockVLMServer
 from hsgm.planning.vlm import VLMSettings
+from hsgm.testing.mock_server import MockVLMServer
 from tests.eval.tiny_dataset import write_tiny_dataset
 
 

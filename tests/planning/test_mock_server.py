@@ -11,7 +11,7 @@ import numpy as np
 from planning_builders import make_context
 
 from hsgm.planning import DecisionContext, DecisionImages, PlannerAction, VLMPlanner, VLMSettings, decompose
-from hsgm.planning.mock_server import (
+from hsgm.testing.mock_server import (
     MockVLMServer,
     decomposition_answer,
     sentence_spans,
@@ -97,7 +97,7 @@ def test_decision_without_a_schema_reads_the_legal_actions_from_the_prompt() -> 
 
 def test_module_entry_point_serves_the_simulated_vlm_over_http() -> None:
     proc = subprocess.Popen(
-        [sys.executable, "-m", "hsgm.planning.mock_server", "--port", "0"], stdout=subprocess.PIPE, text=True
+        [sys.executable, "-m", "hsgm.testing.mock_server", "--port", "0"], stdout=subprocess.PIPE, text=True
     )
     try:
         assert proc.stdout is not None

@@ -17,8 +17,8 @@ from planning_builders import make_context
 
 from hsgm.errors import PlannerError
 from hsgm.planning import AROUND, DecisionContext, DecisionImages, PlannerAction, VLMPlanner, VLMSettings
-from hsgm.planning.mock_server import MockReply, MockVLMServer
 from hsgm.planning.vlm_cache import CacheWarning
+from hsgm.testing.mock_server import MockReply, MockVLMServer
 
 KEY = "sk-test-SECRET-5f3a9c"
 WP = PlannerAction.to_waypoint
@@ -271,7 +271,7 @@ def test_models_endpoint() -> None:
 
 
 def test_simulated_vlm_responder_picks_the_first_legal_action() -> None:
-    from hsgm.planning.mock_server import first_waypoint_responder
+    from hsgm.testing.mock_server import first_waypoint_responder
 
     with MockVLMServer(responder=first_waypoint_responder) as srv:
         assert planner(srv).decide(context()).action == WP(1)

@@ -5,9 +5,9 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from hsgm.planning.mock_server import MockVLMServer
 from hsgm.planning.vlm import VLMPlanner, VLMSettings
 from hsgm.planning.vlm_cache import request_key
+from hsgm.testing.mock_server import MockVLMServer
 
 MESSAGES = [{"role": "user", "content": "Which way to the kitchen?"}]
 

@@ -1,6 +1,6 @@
 """`hsgm bench eval`: evaluation throughput with a simulated VLM of fixed latency.
 
-A local OpenAI-compatible server (`hsgm.planning.mock_server`, `simulated_vlm_responder`) answers
+A local OpenAI-compatible server (`hsgm.testing.mock_server`, `simulated_vlm_responder`) answers
 every request after `latency_s` seconds: decomposition prompts with one subtask per sentence,
 decision prompts with the first legal action. The VLM planner talks to it over HTTP exactly as to
 a real server. Episodes per hour are measured at concurrency 1 (one episode after another, in this
@@ -39,10 +39,10 @@ from hsgm.agent.config import agent_config_for
 from hsgm.errors import HsgmError
 from hsgm.eval.episode import EpisodeSettings
 from hsgm.eval.runner import RunConfig, run_evaluation
-from hsgm.planning.mock_server import MockVLMServer, is_decomposition_request, simulated_vlm_responder
 from hsgm.planning.vlm import VLMSettings
 from hsgm.sim.env import EnvConfig
 from hsgm.sim.renderer import PROCESS_BVH_CACHE
+from hsgm.testing.mock_server import MockVLMServer, is_decomposition_request, simulated_vlm_responder
 
 ActionSpace = Literal["vlnce", "polar"]
 STANDARD_ACTION_SPACE: ActionSpace = "vlnce"  # the standard setting of the benchmark (issue 7)

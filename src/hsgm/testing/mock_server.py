@@ -265,7 +265,7 @@ def decomposition_answer(instruction: str) -> str:
 
 def simulated_vlm_responder(body: dict[str, Any]) -> str:
     """A simulated VLM: decomposition prompts get one subtask per sentence, decision prompts the
-    first legal action. Used by `hsgm bench eval` and `python -m hsgm.planning.mock_server`."""
+    first legal action. Used by `hsgm bench eval` and `python -m hsgm.testing.mock_server`."""
     if is_decomposition_request(body):
         instruction = instruction_of(body)
         if instruction is not None and instruction.strip():
@@ -274,7 +274,7 @@ def simulated_vlm_responder(body: dict[str, Any]) -> str:
 
 
 def main(argv: list[str] | None = None) -> None:
-    """`python -m hsgm.planning.mock_server --port 8000 --latency 2`: serve until interrupted."""
+    """`python -m hsgm.testing.mock_server --port 8000 --latency 2`: serve until interrupted."""
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0] if __doc__ else None)
     ap.add_argument("--port", type=int, default=0)
     ap.add_argument("--latency", type=float, default=0.0, help="seconds per reply")
