@@ -283,3 +283,21 @@ def test_generate_vln_writes_human_style_r2r(house: SceneSource) -> None:
         e.instruction.text for e in again.episodes if e.instruction
     ]
     assert all(e.instruction is not None and e.instruction.language == "en-US" for e in ds.episodes)
+
+
+def test_an_open_plan_zone_is_no_door() -> None:
+    """A kitchen and a dining area on one 8 x 4 m floor, joined by a 2.4 m opening (no wall)."""
+    b = SceneBuilder("open_zones")
+    b.add_floor(0.0, H)
+    kitchen = b.add_room("kitchen", 0, [[0.0, 0.0], [4.0, 0.0], [4.0, 4.0], [0.0, 4.0]])
+    dining = b.add_room("dining room", 0, [[4.0, 0.0], [8.0, 0.0], [8.0, 4.0], [4.0, 4.0]])
+    floor = b.new_instance("floor", None)
+    b.add_box(floor, (0.0, 0.0, -0.1), (8.0, 4.0, 0.0))
+    b.add_doorway((4.0, 2.0), 2.4, 0, (kitchen, dining), "y")
+    _thing(b, "counter", kitchen, (0.1, 0.1, 0.0), (0.7, 3.9, 0.9), name="kitchen counter")
+    _thing(b, "table", dining, (6.5, 1.5, 0.0), (7.5, 2.5, 0.75), name="dining table")
+    scene = b.build()
+    src = SceneSource(scene, "synth/open/open_zones.glb", NavMesh.from_scene(scene))
+    texts = _texts(src, rel.SceneFacts.from_scene(scene), [1.5, 2.0, 0.0], [5.0, 2.2, 0.0], 0.0, 60)
+    assert not any("door" in t.lower() for t in texts)
+    assert any("dining area" in t for t in texts)

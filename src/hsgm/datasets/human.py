@@ -259,8 +259,10 @@ def _unique_name(ctx: _Ctx, lm: Landmark) -> str | None:
 
 
 def room_word(ctx: _Ctx, room_id: int | None, area: bool = False) -> str:
-    """What people call a room; an open-plan zone as an area ('the dining area') when `area`."""
+    """What people call a room; an open-plan zone (`area`, or one with a wide opening) as an
+    area ('the dining area'), the same way throughout an instruction."""
     key = room_id
+    area = area or any(room_id in d.rooms and d.width >= rel.WIDE_OPENING_M for d in ctx.facts.doorways)
     if key not in ctx.words:
         kind = room_type(ctx, room_id) or "room"
         table = hp.AREA_NAMES if area and kind in hp.AREA_NAMES else hp.ROOM_NAMES
@@ -624,14 +626,23 @@ def _angle(a: FloatArray, b: FloatArray) -> float:
     return float(np.degrees(np.arccos(np.clip(np.dot(a, b) / (na * nb), -1.0, 1.0))))
 
 
+def _by_door(ctx: _Ctx, enter: RouteEvent) -> bool:
+    """Whether the room was entered through a door (a narrow doorway), not an open-plan opening."""
+    before = [e for e in ctx.route.events if e.kind == "exit" and e.s <= enter.s]
+    if not before:
+        return False
+    door = rel.doorway_between(ctx.facts, before[-1].room_id, enter.room_id, ctx.walk.at(enter.s))
+    return door is not None and door.width < rel.WIDE_OPENING_M
+
+
 def _place_goals(ctx: _Ctx, g: FloatArray, room_id: int | None) -> list[_Goal]:
     """Goals by the place: just inside a room, the end of a hallway, the stairs, the room, a doorway."""
     walk, facts = ctx.walk, ctx.facts
     room = facts.rooms.get(room_id) if room_id is not None else None
     out: list[_Goal] = []
     enters = [e for e in ctx.route.events if e.kind == "enter"]
-    inside_ok = room is not None and room.type not in hp.ON_ROOMS
-    if inside_ok and enters and enters[-1].room_id == room_id and walk.length - enters[-1].s <= 2.5:
+    inside_ok = room is not None and room.type not in hp.ON_ROOMS and enters and _by_door(ctx, enters[-1])
+    if inside_ok and enters[-1].room_id == room_id and walk.length - enters[-1].s <= 2.5:
         word = room_word(ctx, room_id)
         out.append(
             _Goal(

@@ -98,8 +98,8 @@ ROOM_NAMES: dict[str, tuple[str, ...]] = {
 # Zones of an open plan, named as areas ("the dining area").
 AREA_NAMES: dict[str, tuple[str, ...]] = {
     "kitchen": ("kitchen area", "kitchen"),
-    "dining room": ("dining area",),
-    "living room": ("living area", "sitting area"),
+    "dining room": ("dining area", "dining room"),
+    "living room": ("living area", "sitting area", "living room"),
     "entryway": ("entryway", "entry area"),
     "office": ("office area", "study area"),
 }
