@@ -14,22 +14,25 @@ from hsgm.scenes.model import Scene
 
 
 def resolve_scene(spec: str, up_axis: str | None = None) -> Scene:
-    """A scene file path, `sample:<name>` (built-in sample) or `house:<index>` (built-in house)."""
+    """A scene file path, `sample:<name>` (built-in sample), `house:<index>` (built-in spine house)
+    or `open:<index>` (built-in open-style house)."""
     if spec.startswith("sample:"):
         from hsgm.scenes.samples import sample
 
         return sample(spec.split(":", 1)[1])
-    if spec.startswith("house:"):
-        from hsgm.scenes.builtin import builtin_house
+    if spec.startswith(("house:", "open:")):
+        from hsgm.scenes.builtin import builtin_house, builtin_open_house
 
+        kind, _, number = spec.partition(":")
         try:
-            index = int(spec.split(":", 1)[1])
+            index = int(number)
         except ValueError as exc:
-            raise SceneError(f"'{spec}': give a built-in house index, e.g. house:0") from exc
-        return builtin_house(index)
+            raise SceneError(f"'{spec}': give a built-in house index, e.g. {kind}:0") from exc
+        return builtin_house(index) if kind == "house" else builtin_open_house(index)
     path = Path(spec)
     if path.suffix.lower() not in MESH_SUFFIXES:
-        raise SceneError(f"'{spec}': give a scene file ({', '.join(MESH_SUFFIXES)}), sample:<name> or house:<index>")
+        raise SceneError(f"'{spec}': give a scene file ({', '.join(MESH_SUFFIXES)}), sample:<name>, house:<index> "
+                         "or open:<index>")
     return load_scene(path, up_axis)
 
 

@@ -13,7 +13,7 @@ from hsgm.scenes.model import Scene
 
 app = typer.Typer(no_args_is_help=True)
 
-SceneArg = Annotated[str, typer.Argument(help="scene file (.glb/.gltf/.ply/.obj), sample:<name> or house:<index>")]
+SceneArg = Annotated[str, typer.Argument(help="scene file (.glb/.gltf/.ply/.obj), sample:<name>, house:<index> (spine) or open:<index>")]
 UpAxis = Annotated[str | None, typer.Option(help="up axis of a mesh without sidecar: y or z")]
 
 
