@@ -6,29 +6,20 @@ import json
 import signal
 import socket
 import subprocess
-import sys
 from pathlib import Path
 
 import pytest
 
-from hsgm.cli.main import main
 from hsgm.eval.run_dir import LOCK_FILE
 from tests.cli.gated_vlm import child_env, eval_command, gated_server, vlm_flags
+from tests.cli.in_process import run_hsgm
 from tests.eval.tiny_dataset import ROUTES, write_tiny_dataset
 
 
 def _cli(args: list[str], capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch) -> tuple[int, str]:
     """Run `hsgm ARGS` in this process: exit status and stderr."""
-    monkeypatch.setattr(sys, "argv", ["hsgm", *args])
-    handler = signal.getsignal(signal.SIGINT)
-    try:
-        main()
-        code = 0
-    except SystemExit as exc:
-        code = int(exc.code or 0)
-    finally:
-        signal.signal(signal.SIGINT, handler)  # main() installs its own
-    return code, capsys.readouterr().err
+    code, _, err = run_hsgm(args, capsys, monkeypatch)
+    return code, err
 
 
 @pytest.fixture()
