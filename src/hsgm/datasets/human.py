@@ -38,7 +38,7 @@ class HumanConfig:
 
     # The drawn target's median and 90th percentile, a little above train's 25 and 41: a route
     # cannot always fill the longest targets, so what comes out lands on train's (open houses).
-    words_median: float = 26.0
+    words_median: float = 25.5
     words_p90: float = 52.0
     min_words: int = 6
     max_words: int = 100
