@@ -267,21 +267,22 @@ def _iou(a: Int64Array, b: Int64Array) -> float:
 def _overlap_ratio(a: Int64Array, b: Int64Array, voxel_size: float, distance: float) -> float:
     """Share of the smaller set's voxels within `distance` (m) of a voxel of the other set.
 
-    Only the voxels of each set inside the other's box grown by `distance` can be near:
-    the KD-tree is built on those alone (same distances, so the same answer as on all).
+    Voxels the sets share are near without a query; of the others, only those inside the
+    other set's box grown by `distance` can be near, and the KD-tree holds only the other
+    set's voxels near them (same distances, so the same answer as a tree on all).
     """
     small, large = (a, b) if len(a) <= len(b) else (b, a)
-    s_ijk, l_ijk = unpack_keys(small), unpack_keys(large)
+    shared = large[np.minimum(np.searchsorted(large, small), len(large) - 1)] == small  # distance 0
+    s_ijk, l_ijk = unpack_keys(small[~shared]), unpack_keys(large)
     reach = int(np.ceil(distance / voxel_size)) + 1
     q = s_ijk[_in_box(s_ijk, l_ijk.min(axis=0) - reach, l_ijk.max(axis=0) + reach)]
-    if not len(q):
-        return 0.0
-    near = l_ijk[_in_box(l_ijk, q.min(axis=0) - reach, q.max(axis=0) + reach)]
-    if not len(near):
-        return 0.0
-    tree = cKDTree(near.astype(np.float64) * voxel_size)
-    d, _ = tree.query(q.astype(np.float64) * voxel_size, k=1, distance_upper_bound=distance + 1e-9)
-    return int(np.count_nonzero(np.isfinite(d))) / len(small)
+    near = l_ijk[_in_box(l_ijk, q.min(axis=0) - reach, q.max(axis=0) + reach)] if len(q) else q
+    n_near = int(np.count_nonzero(shared))
+    if len(near):
+        tree = cKDTree(near.astype(np.float64) * voxel_size)
+        d, _ = tree.query(q.astype(np.float64) * voxel_size, k=1, distance_upper_bound=distance + 1e-9)
+        n_near += int(np.count_nonzero(np.isfinite(d)))
+    return n_near / len(small)
 
 
 def _in_box(ijk: Int64Array, lo: Int64Array, hi: Int64Array) -> npt.NDArray[np.bool_]:
