@@ -25,11 +25,11 @@ from hsgm.errors import ConfigError
 from hsgm.eval.experiment import ExperimentConfig
 from hsgm.eval.runner import RunConfig
 from hsgm.mapping.bev import BevChannels
-from hsgm.planning.vlm import VLMSettings
+from hsgm.planning.vlm import VLMConfig
 from hsgm.sim.env import EnvConfig
 
 Preset = Callable[[AgentConfig], AgentConfig]
-PAPER_VLM = VLMSettings(model="gpt-5")  # the paper's VLM in all its experiments
+PAPER_VLM = VLMConfig(model="gpt-5")  # the paper's VLM in all its experiments
 
 
 def _paper() -> ExperimentConfig:

@@ -13,7 +13,7 @@ from hsgm.config import leaves
 from hsgm.errors import ConfigError
 from hsgm.eval.experiment import DERIVED, ExperimentConfig, changed_fields
 from hsgm.planning.heuristic import HeuristicConfig
-from hsgm.planning.vlm import VLMSettings
+from hsgm.planning.vlm import VLMConfig
 from hsgm.presets import BASES, preset, preset_names
 
 
@@ -52,7 +52,7 @@ def test_a_preset_is_rebuilt_from_its_shown_leaves_by_set(name: str) -> None:
 def test_presets_differ_where_they_say() -> None:
     paper, standard, ours = preset("paper"), preset("vlnce-standard"), preset("ours")
     assert (paper.env.action_space, paper.env.max_steps, paper.planner_name) == ("polar", 200, "vlm")
-    assert isinstance(paper.planner, VLMSettings) and paper.planner.model == "gpt-5"
+    assert isinstance(paper.planner, VLMConfig) and paper.planner.model == "gpt-5"
     assert (standard.env.action_space, standard.env.forward_step_m, standard.env.turn_angle_deg,
             standard.env.max_steps) == ("vlnce", 0.25, 15.0, 500)
     assert isinstance(ours.planner, HeuristicConfig) and ours == ExperimentConfig()
@@ -84,12 +84,12 @@ def test_derived_settings_are_refused(text: str) -> None:
 
 def test_the_vlm_reasons_as_the_agent_ablation_says() -> None:
     tree = preset("paper").with_overrides(["agent.cot=false"])
-    assert isinstance(tree.planner, VLMSettings) and tree.planner.cot is False
+    assert isinstance(tree.planner, VLMConfig) and tree.planner.cot is False
 
 
 def test_planner_history_length_and_switching_planners() -> None:
     tree = preset("paper").with_overrides(["planner.history_length=16"])
-    assert isinstance(tree.planner, VLMSettings) and tree.planner.history_length == 16
+    assert isinstance(tree.planner, VLMConfig) and tree.planner.history_length == 16
     heuristic = tree.with_overrides(["planner=heuristic", "planner.goal_ring_m=2.0"])
     assert isinstance(heuristic.planner, HeuristicConfig) and heuristic.planner.goal_ring_m == 2.0
     with pytest.raises(ConfigError, match="unknown field; 'planner' has stop_distance_m"):

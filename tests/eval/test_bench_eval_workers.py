@@ -13,11 +13,11 @@ from typing import Any
 import numpy as np
 import pytest
 
-from hsgm.eval.episode import EpisodeSettings
+from hsgm.eval.episode import EpisodeConfig
 from hsgm.eval.ray_runner import _Dispatch
 from hsgm.eval.records import EpisodeRecord
 from hsgm.eval.runner import RunConfig, run_evaluation
-from hsgm.planning.vlm import VLMSettings
+from hsgm.planning.vlm import VLMConfig
 from hsgm.sim.env import EnvConfig
 from hsgm.testing.mock_server import (
     MockVLMServer,
@@ -92,7 +92,7 @@ def episodes(n: int) -> list[Episode]:
 def dispatch(ray: FakeRay, n_workers: int, n_episodes: int, concurrency: int) -> list[EpisodeRecord]:
     out: list[EpisodeRecord] = []
     workers = [FakeWorker(ray, k) for k in range(n_workers)]
-    _Dispatch(ray, workers, iter(episodes(n_episodes)), EpisodeSettings(), out.append).run(concurrency)
+    _Dispatch(ray, workers, iter(episodes(n_episodes)), EpisodeConfig(), out.append).run(concurrency)
     return out
 
 
@@ -197,8 +197,8 @@ def killed_run(tmp_path_factory: pytest.TempPathFactory) -> KilledRun:
     gate, held, killed = GatedResponder(), list[int](), list[int]()
     os.environ.setdefault("HSGM_TEST_KEY", "not-a-key")
     with MockVLMServer(responder=gate, keep_bodies=False) as srv:
-        vlm = VLMSettings(base_url=srv.base_url, model="mock-vlm", api_key_env="HSGM_TEST_KEY", backoff_s=0.1)
-        settings = EpisodeSettings(planner="vlm", vlm=vlm, scenes_dir=scenes, save_images=False,
+        vlm = VLMConfig(base_url=srv.base_url, model="mock-vlm", api_key_env="HSGM_TEST_KEY", backoff_s=0.1)
+        settings = EpisodeConfig(planner="vlm", vlm=vlm, scenes_dir=scenes, save_images=False,
                                    env=EnvConfig(max_steps=6))
         killer = threading.Thread(target=_kill_one_worker_while_every_episode_waits, args=(gate, held, killed),
                                   daemon=True)

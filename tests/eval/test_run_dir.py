@@ -16,10 +16,10 @@ import pytest
 
 from hsgm.datasets.formats import load_dataset, save_dataset
 from hsgm.errors import ConfigError
-from hsgm.eval.episode import EpisodeSettings, safe_episode_dir
+from hsgm.eval.episode import EpisodeConfig, safe_episode_dir
 from hsgm.eval.run_dir import LOCK_FILE, RunDirBusyError, RunLock, fingerprint, resolved_settings
 from hsgm.eval.runner import RunConfig, run_evaluation
-from hsgm.planning.vlm import VLMSettings
+from hsgm.planning.vlm import VLMConfig
 from hsgm.sim.env import EnvConfig
 from hsgm.testing.mock_server import MockReply, MockVLMServer, simulated_vlm_responder
 from tests.cli.gated_vlm import KEY_ENV, child_env, eval_command, gated_server, vlm_flags
@@ -107,7 +107,7 @@ def test_the_fingerprint_is_canonical_and_leaves_operational_settings_out(tmp_pa
                                                                          monkeypatch: pytest.MonkeyPatch) -> None:
     (tmp_path / "scenes").mkdir()
     monkeypatch.chdir(tmp_path)
-    base = EpisodeSettings(planner="oracle", scenes_dir=Path("scenes"))
+    base = EpisodeConfig(planner="oracle", scenes_dir=Path("scenes"))
     fp = fingerprint(resolved_settings("data.json.gz", base))
     same = replace(base, scenes_dir=tmp_path / "scenes", save_images=False,
                    vlm=replace(base.vlm, timeout_s=3.0, retries=0, cache_dir="elsewhere"))
@@ -115,9 +115,9 @@ def test_the_fingerprint_is_canonical_and_leaves_operational_settings_out(tmp_pa
     assert fingerprint(resolved_settings("data.json.gz", replace(base, planner="heuristic"))) != fp
     other = replace(base, env=EnvConfig(max_steps=60))
     assert fingerprint(resolved_settings("data.json.gz", other)) != fp
-    code = ("from pathlib import Path; from hsgm.eval.episode import EpisodeSettings; "
+    code = ("from pathlib import Path; from hsgm.eval.episode import EpisodeConfig; "
             "from hsgm.eval.run_dir import fingerprint, resolved_settings; "
-            "print(fingerprint(resolved_settings('data.json.gz', EpisodeSettings(planner='oracle', "
+            "print(fingerprint(resolved_settings('data.json.gz', EpisodeConfig(planner='oracle', "
             "scenes_dir=Path('scenes')))))")
     again = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, cwd=tmp_path)
     assert again.stdout.strip() == fp  # no object ids or hash seeds in it
@@ -126,7 +126,7 @@ def test_the_fingerprint_is_canonical_and_leaves_operational_settings_out(tmp_pa
 def test_resume_with_other_settings_is_refused_naming_the_fields(tmp_path: Path) -> None:
     scenes, data = write_tiny_dataset(tmp_path, n=1)
     out = tmp_path / "run"
-    settings = EpisodeSettings(planner="oracle", scenes_dir=scenes, save_images=False)
+    settings = EpisodeConfig(planner="oracle", scenes_dir=scenes, save_images=False)
     run_evaluation(str(data), settings, RunConfig(progress=False), out)
     run_file, log = (out / "run.json").read_text(), (out / "episodes.jsonl").read_text()
     resume = RunConfig(progress=False, resume=True)
@@ -153,8 +153,8 @@ def test_retry_failed_runs_failed_episodes_again_keeping_the_old_error(tmp_path:
         return MockReply(status=503) if outage["on"] else simulated_vlm_responder(body)
 
     with MockVLMServer(responder=responder, keep_bodies=False) as server:
-        vlm = VLMSettings(base_url=server.base_url, model="mock-vlm", api_key_env=KEY_ENV, retries=0, backoff_s=0.01)
-        settings = EpisodeSettings(planner="vlm", scenes_dir=scenes, save_images=False, vlm=vlm,
+        vlm = VLMConfig(base_url=server.base_url, model="mock-vlm", api_key_env=KEY_ENV, retries=0, backoff_s=0.01)
+        settings = EpisodeConfig(planner="vlm", scenes_dir=scenes, save_images=False, vlm=vlm,
                                    env=EnvConfig(max_steps=6))
         assert run_evaluation(str(data), settings, RunConfig(progress=False), out)["failures"] == 1
         first = json.loads((out / "episodes.jsonl").read_text())
@@ -181,7 +181,7 @@ def test_episode_ids_that_are_no_file_names_keep_their_frames_inside_their_folde
     episodes = tuple(replace(e, episode_id=i) for e, i in zip(dataset.episodes, ids, strict=True))
     data = save_dataset(replace(dataset, episodes=episodes), tmp_path / "ids/val/val.json.gz", with_gt=False)
     out = tmp_path / "root" / "run"
-    settings = EpisodeSettings(planner="oracle", scenes_dir=scenes, env=EnvConfig(max_steps=3))
+    settings = EpisodeConfig(planner="oracle", scenes_dir=scenes, env=EnvConfig(max_steps=3))
     run_evaluation(str(data), settings, RunConfig(progress=False), out)
     records = {r["episode_id"]: r for r in map(json.loads, (out / "episodes.jsonl").read_text().splitlines())}
     assert set(records) == set(ids)  # the ids themselves are unchanged

@@ -12,9 +12,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from hsgm.eval.episode import EpisodeSettings
+from hsgm.eval.episode import EpisodeConfig
 from hsgm.eval.runner import RunConfig, run_evaluation
-from hsgm.planning.vlm import VLMSettings
+from hsgm.planning.vlm import VLMConfig
 from hsgm.testing.mock_server import MockReply, MockVLMServer
 from tests.cli.gated_vlm import child_env, eval_command, gated_server, vlm_flags
 from tests.eval.tiny_dataset import ROUTES, write_tiny_dataset
@@ -22,7 +22,7 @@ from tests.eval.tiny_dataset import ROUTES, write_tiny_dataset
 
 def test_oracle_episode_succeeds_in_a_two_room_house(tmp_path: Path) -> None:
     scenes, data = write_tiny_dataset(tmp_path, n=1)
-    settings = EpisodeSettings(planner="oracle", scenes_dir=scenes, save_images=False)
+    settings = EpisodeConfig(planner="oracle", scenes_dir=scenes, save_images=False)
     summary = run_evaluation(str(data), settings, RunConfig(progress=False), tmp_path / "run")
     assert summary["episodes"] == 1 and summary["failures"] == 0
     assert summary["success"] == 1.0 and summary["spl"] > 0.8
@@ -33,7 +33,7 @@ def test_oracle_episode_succeeds_in_a_two_room_house(tmp_path: Path) -> None:
 
 def test_a_bad_episode_fails_alone_with_a_clear_error(tmp_path: Path) -> None:
     scenes, data = write_tiny_dataset(tmp_path, n=2, bad_start=True)
-    settings = EpisodeSettings(planner="oracle", scenes_dir=scenes, save_images=False)
+    settings = EpisodeConfig(planner="oracle", scenes_dir=scenes, save_images=False)
     summary = run_evaluation(str(data), settings, RunConfig(progress=False), tmp_path / "run")
     recs = {r["episode_id"]: r for r in map(json.loads, (tmp_path / "run/episodes.jsonl").read_text().splitlines())}
     assert "episode 0: field 'start_position'" in recs["0"]["error"]
@@ -45,7 +45,7 @@ def test_a_bad_episode_fails_alone_with_a_clear_error(tmp_path: Path) -> None:
 
 def test_ndtw_without_a_reference_stays_undefined_and_summary_json_is_strict(tmp_path: Path) -> None:
     scenes, data = write_tiny_dataset(tmp_path, n=2, bad_start=True)  # no _gt file: nDTW has no reference
-    settings = EpisodeSettings(planner="oracle", scenes_dir=scenes, save_images=False)
+    settings = EpisodeConfig(planner="oracle", scenes_dir=scenes, save_images=False)
     summary = run_evaluation(str(data), settings, RunConfig(progress=False), tmp_path / "run")
     assert summary["failures"] == 1 and math.isnan(summary["ndtw"]) and math.isnan(summary["sdtw"])
 
@@ -60,8 +60,8 @@ def test_ndtw_without_a_reference_stays_undefined_and_summary_json_is_strict(tmp
 def test_vlm_failing_mid_run_fails_episodes_after_bounded_retries(tmp_path: Path) -> None:
     scenes, data = write_tiny_dataset(tmp_path, n=1)
     with MockVLMServer(responder=lambda body: MockReply(status=503)) as server:  # /models answers: preflight passes
-        vlm = VLMSettings(base_url=server.base_url, retries=1, backoff_s=0.01, timeout_s=5.0)
-        settings = EpisodeSettings(planner="vlm", scenes_dir=scenes, save_images=False, vlm=vlm)
+        vlm = VLMConfig(base_url=server.base_url, retries=1, backoff_s=0.01, timeout_s=5.0)
+        settings = EpisodeConfig(planner="vlm", scenes_dir=scenes, save_images=False, vlm=vlm)
         os.environ.setdefault("OPENAI_API_KEY", "sk-test-not-a-real-key")
         summary = run_evaluation(str(data), settings, RunConfig(progress=False), tmp_path / "run")
         sent = len(server.completions())
@@ -102,7 +102,7 @@ def _outcome(run_dir: Path) -> dict[str, dict[str, object]]:
 @pytest.mark.slow
 def test_parallel_runs_give_the_same_results_as_a_serial_run(tmp_path: Path) -> None:
     scenes, data = write_tiny_dataset(tmp_path, n=2)
-    settings = EpisodeSettings(planner="oracle", scenes_dir=scenes, save_images=False)
+    settings = EpisodeConfig(planner="oracle", scenes_dir=scenes, save_images=False)
     run_evaluation(str(data), settings, RunConfig(progress=False), tmp_path / "serial")
     serial = _outcome(tmp_path / "serial")
     assert sorted(serial) == ["0", "1"] and all(r["error"] is None for r in serial.values())
@@ -120,7 +120,7 @@ def test_images_map_and_reports_come_out_of_a_run(tmp_path: Path) -> None:
 
     scenes, data = write_tiny_dataset(tmp_path, n=1)
     out = tmp_path / "run"
-    run_evaluation(str(data), EpisodeSettings(planner="oracle", scenes_dir=scenes), RunConfig(progress=False), out)
+    run_evaluation(str(data), EpisodeConfig(planner="oracle", scenes_dir=scenes), RunConfig(progress=False), out)
     rec = json.loads((out / "episodes.jsonl").read_text())
     first = rec["decision_log"][0]
     assert {"front", "bev"} <= set(first["images"]) and all((out / p).is_file() for p in first["images"].values())

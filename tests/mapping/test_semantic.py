@@ -172,3 +172,14 @@ def test_mask_pixels_read_from_the_mask_rows_equal_the_whole_strided_mask() -> N
             expected = np.flatnonzero(m[::s, ::s] & pixels.valid)
             assert np.array_equal(pixels._strided_pixels(m), expected), name
         assert len(pixels._strided_pixels(np.zeros(view.depth.shape, dtype=bool))) == 0
+
+
+def test_key_set_union_and_shared_count_equal_numpy_set_ops_on_random_sets() -> None:
+    from hsgm.mapping.semantic import _n_shared, _union
+
+    rng = np.random.default_rng(7)
+    for _ in range(200):
+        a = np.unique(rng.integers(0, rng.integers(1, 500), rng.integers(0, 300)))
+        b = np.unique(rng.integers(0, rng.integers(1, 500), rng.integers(0, 300)))
+        assert np.array_equal(_union(a, b), np.union1d(a, b))
+        assert _n_shared(a, b) == len(np.intersect1d(a, b, assume_unique=True))

@@ -10,7 +10,7 @@ import time
 import numpy as np
 from planning_builders import make_context
 
-from hsgm.planning import DecisionContext, DecisionImages, PlannerAction, VLMPlanner, VLMSettings, decompose
+from hsgm.planning import DecisionContext, DecisionImages, PlannerAction, VLMConfig, VLMPlanner, decompose
 from hsgm.testing.mock_server import (
     MockVLMServer,
     decomposition_answer,
@@ -25,7 +25,7 @@ SENTENCES = ["Walk past the sofa and turn left, go through the door.", "Stop at 
 
 
 def planner(url: str) -> VLMPlanner:
-    return VLMPlanner(VLMSettings(base_url=url, model="mock-vlm", backoff_s=0.01), api_key=KEY)
+    return VLMPlanner(VLMConfig(base_url=url, model="mock-vlm", backoff_s=0.01), api_key=KEY)
 
 
 def test_sentence_spans_are_exact_trimmed_spans() -> None:

@@ -13,8 +13,8 @@ from hsgm.planning import (
     HeuristicPlanner,
     OraclePlanner,
     PlannerAction,
+    VLMConfig,
     VLMPlanner,
-    VLMSettings,
     make_planner,
 )
 from hsgm.planning.answers import extract_json, parse_fields
@@ -69,7 +69,7 @@ def test_waypoint_action_needs_an_id() -> None:
 def test_factory_by_name() -> None:
     assert isinstance(make_planner("heuristic"), HeuristicPlanner)
     assert isinstance(make_planner("oracle"), OraclePlanner)
-    vlm = make_planner("vlm", config=VLMSettings(base_url="http://127.0.0.1:9/v1"), api_key="k")
+    vlm = make_planner("vlm", config=VLMConfig(base_url="http://127.0.0.1:9/v1"), api_key="k")
     assert isinstance(vlm, VLMPlanner)
     with pytest.raises(ConfigError, match="heuristic, oracle, vlm"):
         make_planner("gpt")
@@ -83,4 +83,4 @@ def test_price_table_prefix_and_unknown_models() -> None:
 
 def test_settings_are_validated() -> None:
     with pytest.raises(ConfigError):
-        VLMSettings(retries=-1)
+        VLMConfig(retries=-1)

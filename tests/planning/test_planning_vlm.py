@@ -16,7 +16,7 @@ from PIL import Image
 from planning_builders import make_context
 
 from hsgm.errors import PlannerError
-from hsgm.planning import AROUND, DecisionContext, DecisionImages, PlannerAction, VLMPlanner, VLMSettings
+from hsgm.planning import AROUND, DecisionContext, DecisionImages, PlannerAction, VLMConfig, VLMPlanner
 from hsgm.planning.vlm_cache import CacheWarning
 from hsgm.testing.mock_server import MockReply, MockVLMServer
 
@@ -47,7 +47,7 @@ class Sleeps(list[float]):
 
 def planner(srv: MockVLMServer, tmp: Path | None = None, sleeps: Sleeps | None = None, **kw: Any) -> VLMPlanner:
     kw.setdefault("backoff_s", 0.01)
-    settings = VLMSettings(base_url=srv.base_url, model="gpt-4o", cache_dir=str(tmp / "cache") if tmp else None, **kw)
+    settings = VLMConfig(base_url=srv.base_url, model="gpt-4o", cache_dir=str(tmp / "cache") if tmp else None, **kw)
     return VLMPlanner(settings, api_key=KEY, sleep=sleeps if sleeps is not None else Sleeps())
 
 

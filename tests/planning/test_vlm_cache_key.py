@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from hsgm.planning.vlm import VLMPlanner, VLMSettings
+from hsgm.planning.vlm import VLMConfig, VLMPlanner
 from hsgm.planning.vlm_cache import request_key
 from hsgm.testing.mock_server import MockVLMServer
 
@@ -23,7 +23,7 @@ def test_a_shared_cache_asks_each_server_and_replays_only_its_own_answers(tmp_pa
     cache = str(tmp_path / "cache")
     with MockVLMServer(replies=["from A"]) as a, MockVLMServer(replies=["from B"]) as b:
         def ask(server: MockVLMServer) -> str:
-            planner = VLMPlanner(VLMSettings(base_url=server.base_url, model="mock-vlm", cache_dir=cache),
+            planner = VLMPlanner(VLMConfig(base_url=server.base_url, model="mock-vlm", cache_dir=cache),
                                  api_key="sk-test")
             return planner.complete(MESSAGES)[0]
 

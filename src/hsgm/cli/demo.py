@@ -20,7 +20,7 @@ def demo_command(
     from rich.console import Console
     from rich.markdown import Markdown
 
-    from hsgm.eval.episode import EpisodeSettings
+    from hsgm.eval.episode import EpisodeConfig
     from hsgm.eval.runner import RunConfig, run_evaluation
     from hsgm.sim.env import EnvConfig
     from hsgm.viz.report import write_report
@@ -30,7 +30,7 @@ def demo_command(
         shutil.rmtree(out)
     console.print(f"[bold]hsgm demo[/bold]: {planner} planner on the first {episodes} episodes of {dataset} "
                   "(the built-in houses and episodes are generated on first use)")
-    settings = EpisodeSettings(planner=planner, env=EnvConfig(max_steps=max_steps))
+    settings = EpisodeConfig(planner=planner, env=EnvConfig(max_steps=max_steps))
     run_evaluation(dataset, settings, RunConfig(limit=episodes), out)
     console.print(Markdown((out / "summary.md").read_text()))
     index = write_report(out)

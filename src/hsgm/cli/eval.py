@@ -82,18 +82,18 @@ def eval_command(
 def _tree(preset: str, planner: str | None, assignments: list[str], shortcuts: dict[str, Any],
           vlm_shortcuts: dict[str, Any], out: Path, json_out: bool) -> Any:
     """The resolved experiment tree: the preset, --planner, the shortcut flags given, then each --set."""
-    from hsgm.planning.vlm import VLMSettings
+    from hsgm.planning.vlm import VLMConfig
     from hsgm.presets import preset as build
 
     tree = build(preset)
     if planner is not None:
         tree = tree.with_planner(planner)
     tree = tree.with_values(shortcuts | {"run.progress": not json_out})
-    if isinstance(tree.planner, VLMSettings):
+    if isinstance(tree.planner, VLMConfig):
         tree = tree.with_values({k: str(v) if k == "planner.cache_dir" and v is not None else v
                                  for k, v in vlm_shortcuts.items()})
     tree = tree.with_overrides(assignments)
-    if isinstance(tree.planner, VLMSettings) and tree.planner.cache_dir is None:
+    if isinstance(tree.planner, VLMConfig) and tree.planner.cache_dir is None:
         tree = tree.with_values({"planner.cache_dir": str(out / "vlm_cache")})
     return tree
 

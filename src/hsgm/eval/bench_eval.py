@@ -37,9 +37,9 @@ import psutil
 
 from hsgm.agent.config import agent_config_for
 from hsgm.errors import HsgmError
-from hsgm.eval.episode import EpisodeSettings
+from hsgm.eval.episode import EpisodeConfig
 from hsgm.eval.runner import RunConfig, run_evaluation
-from hsgm.planning.vlm import VLMSettings
+from hsgm.planning.vlm import VLMConfig
 from hsgm.sim.env import EnvConfig
 from hsgm.sim.renderer import PROCESS_BVH_CACHE
 from hsgm.testing.mock_server import MockVLMServer, is_decomposition_request, simulated_vlm_responder
@@ -174,7 +174,7 @@ def _busy_s() -> float:
     return float(sum(t)) - float(t.idle) - float(getattr(t, "iowait", 0.0))
 
 
-def measure(dataset: str, settings: EpisodeSettings, run: RunConfig, out: Path, responder: CountingResponder) -> Phase:
+def measure(dataset: str, settings: EpisodeConfig, run: RunConfig, out: Path, responder: CountingResponder) -> Phase:
     """Run one evaluation and time it (wall, CPU of this process and its descendants, machine load)."""
     calls0, load0 = responder.snapshot(), os.getloadavg()[0]
     meter = CpuMeter().start()
@@ -211,9 +211,9 @@ def bench_eval(dataset: str = "synth-r2r/val_unseen", latency_s: float = STANDAR
     os.environ.setdefault(KEY_ENV, "bench-not-a-key")
     with MockVLMServer(responder=responder, latency_s=latency_s, keep_bodies=False) as server, \
             tempfile.TemporaryDirectory(prefix="hsgm-bench-eval-") as tmp:
-        vlm = VLMSettings(base_url=server.base_url, model="mock-vlm", api_key_env=KEY_ENV, retries=2,
+        vlm = VLMConfig(base_url=server.base_url, model="mock-vlm", api_key_env=KEY_ENV, retries=2,
                           backoff_s=0.2, timeout_s=60.0)
-        settings = EpisodeSettings(planner="vlm", vlm=vlm, agent=agent, env=env, save_images=False,
+        settings = EpisodeConfig(planner="vlm", vlm=vlm, agent=agent, env=env, save_images=False,
                                    scenes_dir=scenes_dir)
         run_1 = RunConfig(limit=episodes_c1, progress=False)
         render0 = PROCESS_BVH_CACHE.stats.snapshot()

@@ -31,13 +31,13 @@ from hsgm.geometry.frames import internal_to_habitat
 from hsgm.perception.factory import make_segmenter
 from hsgm.planning.factory import make_planner, planner_spec
 from hsgm.planning.oracle import PrivilegedInfo
-from hsgm.planning.vlm import VLMSettings
+from hsgm.planning.vlm import VLMConfig
 from hsgm.sim.env import EnvConfig, NavEnv
 from hsgm.types import Episode, FloatArray
 
 
 @dataclass(frozen=True)
-class EpisodeSettings:
+class EpisodeConfig:
     """How each episode is run (shared by every worker)."""
 
     planner: str = "heuristic"  # heuristic | oracle | vlm
@@ -46,7 +46,7 @@ class EpisodeSettings:
     segmenter_kwargs: dict[str, Any] = field(default_factory=dict)
     agent: AgentConfig = field(default_factory=AgentConfig)
     env: EnvConfig = field(default_factory=EnvConfig)
-    vlm: VLMSettings = field(default_factory=VLMSettings)
+    vlm: VLMConfig = field(default_factory=VLMConfig)
     scenes_dir: Path | None = None  # where scene_ids resolve (None: the built-in data directory)
     episode_time_limit_s: float = 1800.0  # wall-clock limit per episode
     objectnav_success_m: float = OBJECTNAV_SUCCESS_DISTANCE_M  # habitat's 0.1 m; the paper's 0.3 m
@@ -61,7 +61,7 @@ class EpisodeSettings:
             raise ConfigError(f"--objectnav-success must be a distance > 0 m, got {self.objectnav_success_m}")
 
 
-def run_episode(episode: Episode, dataset: Dataset, settings: EpisodeSettings, scenes: SceneCache) -> EpisodeRecord:
+def run_episode(episode: Episode, dataset: Dataset, settings: EpisodeConfig, scenes: SceneCache) -> EpisodeRecord:
     """Run `episode` and return its record; errors become a record with `error` set."""
     t0 = time.perf_counter()
     base = _base_record(episode, settings)
@@ -83,7 +83,7 @@ def _where(dataset: Dataset, episode: Episode) -> Any:
     return Where(str(dataset.path), episode.episode_id)
 
 
-def _check_start(episode: Episode, dataset: Dataset, settings: EpisodeSettings, loaded: LoadedScene) -> None:
+def _check_start(episode: Episode, dataset: Dataset, settings: EpisodeConfig, loaded: LoadedScene) -> None:
     """Refuse a start off the navmesh, naming it as the file gives it (habitat frame)."""
     from hsgm.datasets.validate import file_point
 
@@ -94,7 +94,7 @@ def _check_start(episode: Episode, dataset: Dataset, settings: EpisodeSettings, 
             f"'{loaded.scene.name}' (none right under or over it within {tolerance} m; hsgm scene info shows it)")
 
 
-def _base_record(episode: Episode, settings: EpisodeSettings) -> dict[str, Any]:
+def _base_record(episode: Episode, settings: EpisodeConfig) -> dict[str, Any]:
     text = episode.instruction.text if episode.instruction else ""
     if episode.object_category and not text:
         text = AgentTask.objectnav(episode.object_category).instruction
@@ -116,7 +116,7 @@ def _token_count(episode: Episode, text: str) -> int:
     return sum(1 for t in toks if not (isinstance(t, int) and t == 0))
 
 
-def _task(episode: Episode, settings: EpisodeSettings) -> AgentTask:
+def _task(episode: Episode, settings: EpisodeConfig) -> AgentTask:
     """What the episode asks: its instruction (or ObjectNav target), success radius and step cap."""
     extra: dict[str, Any] = {"episode_id": episode.episode_id, "max_steps": settings.env.max_steps}
     if episode.object_category:
@@ -178,7 +178,7 @@ def _goal_targets(episode: Episode, dataset: Dataset) -> FloatArray:
     return np.array([g.position for g in episode.goals], dtype=np.float64).reshape(-1, 3)
 
 
-def _build_agent(scene_loaded: LoadedScene, settings: EpisodeSettings,
+def _build_agent(scene_loaded: LoadedScene, settings: EpisodeConfig,
                  privileged: Callable[[], PrivilegedInfo]) -> HSGMAgent:
     """The agent of one episode; `privileged` is called only for a planner built with it (the oracle)."""
     seg_kwargs = dict(settings.segmenter_kwargs)
@@ -194,7 +194,7 @@ def _build_agent(scene_loaded: LoadedScene, settings: EpisodeSettings,
     return HSGMAgent(config, planner, segmenter)
 
 
-def _run(episode: Episode, dataset: Dataset, settings: EpisodeSettings, loaded: LoadedScene,
+def _run(episode: Episode, dataset: Dataset, settings: EpisodeConfig, loaded: LoadedScene,
          base: dict[str, Any]) -> dict[str, Any]:
     _check_start(episode, dataset, settings, loaded)
     env = NavEnv(loaded.scene, loaded.navmesh, settings.env)
@@ -244,7 +244,7 @@ def _subtasks(agent: HSGMAgent) -> list[SubtaskEntry]:
             for k, (s, status) in enumerate(zip(agent.subtasks, agent.subtask_statuses(), strict=True))]
 
 
-def _metrics(episode: Episode, dataset: Dataset, settings: EpisodeSettings, loaded: LoadedScene, path: FloatArray,
+def _metrics(episode: Episode, dataset: Dataset, settings: EpisodeConfig, loaded: LoadedScene, path: FloatArray,
              targets: FloatArray, env: NavEnv, stopped: bool) -> dict[str, float]:
     geodesic = loaded.navmesh.geodesic_distance
     if len(targets) == 0:
@@ -285,7 +285,7 @@ def _hab(points: FloatArray | None) -> list[list[float]]:
     return [[round(float(c), 4) for c in p] for p in internal_to_habitat(np.asarray(points))]
 
 
-def _images_dir(settings: EpisodeSettings, episode: Episode) -> Path | None:
+def _images_dir(settings: EpisodeConfig, episode: Episode) -> Path | None:
     if not settings.save_images or settings.run_dir is None:
         return None
     d = settings.run_dir / "episodes" / safe_episode_dir(episode.episode_id)
@@ -317,7 +317,7 @@ def _save_map(images_dir: Path, agent: HSGMAgent) -> None:
                         obstacle=layer.obstacle_points.astype(np.float32), stair=layer.stair_points.astype(np.float32))
 
 
-def _save_frame(images_dir: Path, settings: EpisodeSettings, step: int, rgb: np.ndarray) -> str:
+def _save_frame(images_dir: Path, settings: EpisodeConfig, step: int, rgb: np.ndarray) -> str:
     from PIL import Image
 
     path = images_dir / f"frame_{step:04d}.jpg"
@@ -326,7 +326,7 @@ def _save_frame(images_dir: Path, settings: EpisodeSettings, step: int, rgb: np.
     return str(path.relative_to(settings.run_dir))
 
 
-def _decision_log(records: list[StepRecord], images_dir: Path | None, settings: EpisodeSettings) -> list[DecisionEntry]:
+def _decision_log(records: list[StepRecord], images_dir: Path | None, settings: EpisodeConfig) -> list[DecisionEntry]:
     from PIL import Image
 
     log: list[DecisionEntry] = []

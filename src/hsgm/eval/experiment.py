@@ -3,7 +3,7 @@
 It composes the components' own configs, each defined beside its component:
 `env` (the simulator: action space, step sizes, step cap, camera rig), `agent`
 (map, decision, control, BEV, subtasks), `segmenter`, `planner` (the chosen
-planner's own config: `HeuristicConfig`, `OracleConfig` or `VLMSettings`) and
+planner's own config: `HeuristicConfig`, `OracleConfig` or `VLMConfig`) and
 `run` (how the episodes are spread and resumed). A setting lives in one place:
 the agent's motion primitives and the VLM's chain-of-thought switch are derived
 from `env` and `agent.cot` when the tree is built, and `--set` refuses to set them.
@@ -19,19 +19,19 @@ from hsgm.agent.config import AgentConfig
 from hsgm.config import apply_overrides, replace_path, to_data, to_json, to_toml
 from hsgm.control.config import MotionConfig
 from hsgm.errors import ConfigError
-from hsgm.eval.episode import EpisodeSettings
+from hsgm.eval.episode import EpisodeConfig
 from hsgm.eval.runner import RunConfig
 from hsgm.perception.factory import SegmenterConfig
 from hsgm.planning.heuristic import HeuristicConfig
 from hsgm.planning.oracle import OracleConfig
-from hsgm.planning.vlm import VLMSettings
+from hsgm.planning.vlm import VLMConfig
 from hsgm.sim.env import EnvConfig
 
-PlannerConfig = HeuristicConfig | OracleConfig | VLMSettings
+PlannerConfig = HeuristicConfig | OracleConfig | VLMConfig
 PLANNER_CONFIGS: Mapping[str, type[PlannerConfig]] = {
     "heuristic": HeuristicConfig,
     "oracle": OracleConfig,
-    "vlm": VLMSettings,
+    "vlm": VLMConfig,
 }
 DERIVED: Mapping[str, str] = {
     "agent.control.follower.motion": "set env.action_space / env.forward_step_m / env.turn_angle_deg / "
@@ -54,7 +54,7 @@ class ExperimentConfig:
         if not isinstance(self.planner, tuple(PLANNER_CONFIGS.values())):
             raise ConfigError(f"ExperimentConfig.planner must be one of {', '.join(PLANNER_CONFIGS)}' configs")
         object.__setattr__(self, "agent", _agent_moving_as(self.agent, self.env))
-        if isinstance(self.planner, VLMSettings) and self.planner.cot != self.agent.cot:
+        if isinstance(self.planner, VLMConfig) and self.planner.cot != self.agent.cot:
             object.__setattr__(self, "planner", replace(self.planner, cot=self.agent.cot))
 
     @property
@@ -91,12 +91,12 @@ class ExperimentConfig:
                 tree = replace_path(tree, tuple(path.split(".")), value)
         return tree
 
-    def episode_settings(self) -> EpisodeSettings:
+    def episode_settings(self) -> EpisodeConfig:
         """What each worker runs an episode with: the tree's parts, the planner by name and config."""
-        vlm = self.planner if isinstance(self.planner, VLMSettings) else VLMSettings()
-        own = None if isinstance(self.planner, VLMSettings) else self.planner
+        vlm = self.planner if isinstance(self.planner, VLMConfig) else VLMConfig()
+        own = None if isinstance(self.planner, VLMConfig) else self.planner
         run = self.run
-        return EpisodeSettings(
+        return EpisodeConfig(
             planner=self.planner_name, planner_config=own, segmenter=self.segmenter.kind,
             segmenter_kwargs=self.segmenter.factory_kwargs(), agent=self.agent, env=self.env, vlm=vlm,
             scenes_dir=run.scenes_dir, episode_time_limit_s=run.episode_time_limit_s,

@@ -16,7 +16,7 @@ from typing import Any
 
 from hsgm.datasets.dataset import Dataset
 from hsgm.errors import require
-from hsgm.eval.episode import EpisodeSettings, run_episode
+from hsgm.eval.episode import EpisodeConfig, run_episode
 from hsgm.eval.records import EpisodeRecord
 from hsgm.eval.scenes import SceneCache
 from hsgm.types import Episode
@@ -30,7 +30,7 @@ class EpisodeWorker:
     `dataset` may be the dataset's file (with its kind): a restarted worker reloads it from there.
     """
 
-    def __init__(self, dataset: Dataset | tuple[str, str], settings: EpisodeSettings) -> None:
+    def __init__(self, dataset: Dataset | tuple[str, str], settings: EpisodeConfig) -> None:
         from hsgm.datasets.formats import load_dataset
         from hsgm.sim.renderer import limit_blas_threads
 
@@ -42,7 +42,7 @@ class EpisodeWorker:
         return run_episode(episode, self.dataset, self.settings, self.scenes)
 
 
-def run_on_ray(episodes: Sequence[Episode], dataset: Dataset, settings: EpisodeSettings, run: Any,
+def run_on_ray(episodes: Sequence[Episode], dataset: Dataset, settings: EpisodeConfig, run: Any,
                finished: Callable[[EpisodeRecord], None]) -> None:
     """Run `episodes` on `run.workers` worker processes, `run.concurrency` at once in each; hand
     each record to `finished` as it completes."""
@@ -70,7 +70,7 @@ def run_on_ray(episodes: Sequence[Episode], dataset: Dataset, settings: EpisodeS
 class _Dispatch:
     """Keeps `concurrency` episodes in flight per live worker; a worker that died for good gets no more."""
 
-    def __init__(self, ray: Any, workers: list[Any], queue: Iterator[Episode], settings: EpisodeSettings,
+    def __init__(self, ray: Any, workers: list[Any], queue: Iterator[Episode], settings: EpisodeConfig,
                  finished: Callable[[EpisodeRecord], None]) -> None:
         self.ray, self.workers, self.queue, self.settings, self.finished = ray, workers, queue, settings, finished
         self.in_flight: dict[Any, tuple[int, Episode]] = {}
@@ -110,7 +110,7 @@ class _Dispatch:
                                  f"worker failed after {RESTARTS} restarts: {type(exc).__name__}: {str(exc)[:300]}")
 
 
-def failed_record(episode: Episode, settings: EpisodeSettings, error: str) -> EpisodeRecord:
+def failed_record(episode: Episode, settings: EpisodeConfig, error: str) -> EpisodeRecord:
     """The record of an episode that never ran to the end (it counts as a failure)."""
     return {"episode_id": episode.episode_id, "scene_id": episode.scene_id, "planner": settings.planner,
             "dataset": settings.dataset_name, "metrics": {}, "steps": 0, "decisions": 0, "error": error}

@@ -9,7 +9,7 @@ The settings fingerprint is the SHA-256 of the canonical JSON of the resolved se
 decide an episode's outcome (`resolved_settings`), flattened to dotted field names so that a
 `--resume` with other settings is refused naming the fields that differ. Operational settings
 (timeouts, retries, the cache directory, images on or off) are left out: changing them does not
-mix results. It reads the settings object that exists today (`EpisodeSettings`); pointing it at
+mix results. It reads the settings object that exists today (`EpisodeConfig`); pointing it at
 another config tree means changing `resolved_settings` only.
 """
 
@@ -32,7 +32,7 @@ from hsgm.errors import ConfigError, HsgmError
 LOCK_FILE = "run.lock"
 RUN_FILE = "run.json"
 FINGERPRINT_VERSION = 1
-# fields of EpisodeSettings that do not change what an episode does (left out of the fingerprint)
+# fields of EpisodeConfig that do not change what an episode does (left out of the fingerprint)
 OPERATIONAL_FIELDS = frozenset({
     "run_dir", "dataset_name", "save_images", "vlm.timeout_s", "vlm.retries", "vlm.backoff_s",
     "vlm.backoff_max_s", "vlm.cache_dir", "vlm.api_key_env", "vlm.prices",

@@ -27,7 +27,7 @@ from typing import Any
 from hsgm.datasets.dataset import Dataset
 from hsgm.datasets.splits import load_named
 from hsgm.errors import ConfigError
-from hsgm.eval.episode import EpisodeSettings, run_episode
+from hsgm.eval.episode import EpisodeConfig, run_episode
 from hsgm.eval.metrics import OBJECTNAV_SUCCESS_DISTANCE_M
 from hsgm.eval.records import EpisodeRecord
 from hsgm.eval.results import ResultsLog
@@ -80,7 +80,7 @@ def select_episodes(dataset: Dataset, limit: int | None, every: int = 1) -> tupl
     return sample if limit is None else sample[:limit]
 
 
-def run_evaluation(dataset_spec: str, settings: EpisodeSettings, run: RunConfig, out: Path,
+def run_evaluation(dataset_spec: str, settings: EpisodeConfig, run: RunConfig, out: Path,
                    config: dict[str, Any] | None = None) -> dict[str, Any]:
     """Evaluate and write episodes.jsonl, summary.json and summary.md under `out`; returns the summary.
     `config`: the resolved experiment tree the settings came from, kept in run.json.
@@ -105,7 +105,7 @@ def run_evaluation(dataset_spec: str, settings: EpisodeSettings, run: RunConfig,
         return write_summary(out, records, title=f"hsgm: {settings.planner} on {dataset_spec}")
 
 
-def _run_all(todo: Sequence[Episode], dataset: Dataset, settings: EpisodeSettings, run: RunConfig, log: ResultsLog,
+def _run_all(todo: Sequence[Episode], dataset: Dataset, settings: EpisodeConfig, run: RunConfig, log: ResultsLog,
              done: int) -> None:
     """Run `todo` here or on Ray, appending each record to `log` as it finishes."""
     with _Progress(done + len(todo), done, run.progress) as progress:
@@ -121,7 +121,7 @@ def _run_all(todo: Sequence[Episode], dataset: Dataset, settings: EpisodeSetting
             run_local(todo, dataset, settings, run.concurrency, finished)
 
 
-def run_local(episodes: Sequence[Episode], dataset: Dataset, settings: EpisodeSettings, concurrency: int,
+def run_local(episodes: Sequence[Episode], dataset: Dataset, settings: EpisodeConfig, concurrency: int,
               finished: Callable[[EpisodeRecord], None]) -> None:
     """In this process: one after another, or `concurrency` at once on threads."""
     scenes = SceneCache()
@@ -155,7 +155,7 @@ def _fill(pool: ThreadPoolExecutor, pending: set[Future[EpisodeRecord]], queue: 
         pending.add(pool.submit(fn, ep))
 
 
-def _with_run_dir(settings: EpisodeSettings, out: Path, name: str) -> EpisodeSettings:
+def _with_run_dir(settings: EpisodeConfig, out: Path, name: str) -> EpisodeConfig:
     from dataclasses import replace
 
     return replace(settings, run_dir=out, dataset_name=name)
@@ -175,7 +175,7 @@ def _jsonable(value: Any) -> Any:
     return repr(value)
 
 
-def _write_run_file(out: Path, dataset_spec: str, settings: EpisodeSettings, run: RunConfig,
+def _write_run_file(out: Path, dataset_spec: str, settings: EpisodeConfig, run: RunConfig,
                     resolved: dict[str, Any], previous: dict[str, Any] | None, config: dict[str, Any] | None) -> None:
     """RUN_DIR/run.json: what was run and its settings fingerprint (VLM settings redacted: no key
     is ever written); a resumed run keeps its first start and lists its resumptions."""

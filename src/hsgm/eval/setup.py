@@ -8,10 +8,10 @@ exits 2 instead of recording the same error for every episode.
 from __future__ import annotations
 
 from hsgm.errors import ConfigError
-from hsgm.eval.episode import EpisodeSettings
+from hsgm.eval.episode import EpisodeConfig
 
 
-def check_settings(settings: EpisodeSettings) -> None:
+def check_settings(settings: EpisodeConfig) -> None:
     """Names and paths of `settings` (no network); `ConfigError` naming the flag."""
     from hsgm.perception.factory import SEGMENTERS
     from hsgm.planning.factory import PLANNER_FACTORIES
@@ -25,7 +25,7 @@ def check_settings(settings: EpisodeSettings) -> None:
                           "scene_ids resolve in")
 
 
-def preflight(settings: EpisodeSettings) -> None:
+def preflight(settings: EpisodeConfig) -> None:
     """One short request to the VLM server when the planner uses one; `PlannerError` if unreachable."""
     if settings.planner == "vlm":
         from hsgm.planning.vlm import check_server

@@ -202,11 +202,11 @@ class SemanticMap:
             other = self._instances.pop(other_id)
             self._bounds.alive[other_id] = False
             self._frozen_by_id.pop(other_id, None)
-            target.keys = np.union1d(target.keys, other.keys)
+            target.keys = _union(target.keys, other.keys)
             target.color_sum = target.color_sum + other.color_sum
             target.n_color += other.n_color
             target.n_observations = max(target.n_observations, other.n_observations)
-        target.keys = np.union1d(target.keys, keys)
+        target.keys = _union(target.keys, keys)
         target.color_sum = target.color_sum + colors.sum(axis=0)
         target.n_color += len(colors)
         target.n_observations += 1
@@ -260,8 +260,22 @@ def _bounds(keys: Int64Array) -> tuple[Int64Array, Int64Array]:
 
 def _iou(a: Int64Array, b: Int64Array) -> float:
     """3D IoU of two sorted distinct voxel-key sets."""
-    inter = len(np.intersect1d(a, b, assume_unique=True))
+    inter = _n_shared(a, b)
     return inter / (len(a) + len(b) - inter)
+
+
+def _n_shared(a: Int64Array, b: Int64Array) -> int:
+    """Number of keys two sorted distinct key sets share (a sorted lookup of the smaller)."""
+    small, large = (a, b) if len(a) <= len(b) else (b, a)
+    if not len(small):
+        return 0
+    return int(np.count_nonzero(large[np.minimum(np.searchsorted(large, small), len(large) - 1)] == small))
+
+
+def _union(a: Int64Array, b: Int64Array) -> Int64Array:
+    """Sorted distinct union of two sorted distinct key sets (a stable sort merges the two runs)."""
+    keys = np.sort(np.concatenate([a, b]), kind="stable")
+    return keys[np.r_[True, keys[1:] != keys[:-1]]] if len(keys) else keys
 
 
 def _overlap_ratio(a: Int64Array, b: Int64Array, voxel_size: float, distance: float) -> float:

@@ -16,7 +16,7 @@ from hsgm.planning.context import Planner
 from hsgm.planning.heuristic import HeuristicConfig, HeuristicPlanner
 from hsgm.planning.oracle import OracleConfig, OraclePlanner, PrivilegedInfo
 from hsgm.planning.subtasks import TrackerConfig
-from hsgm.planning.vlm import VLMPlanner, VLMSettings
+from hsgm.planning.vlm import VLMConfig, VLMPlanner
 
 
 def _heuristic(config: HeuristicConfig | None = None) -> Planner:
@@ -27,7 +27,7 @@ def _oracle(config: OracleConfig | None = None, privileged: PrivilegedInfo | Non
     return OraclePlanner(config, privileged)
 
 
-def _vlm(config: VLMSettings | None = None, api_key: str | None = None) -> Planner:
+def _vlm(config: VLMConfig | None = None, api_key: str | None = None) -> Planner:
     return VLMPlanner(config, api_key=api_key)
 
 
@@ -49,7 +49,7 @@ class PlannerSpec:
 PLANNER_FACTORIES: dict[str, PlannerSpec] = {
     "heuristic": PlannerSpec(_heuristic, HeuristicConfig),
     "oracle": PlannerSpec(_oracle, OracleConfig, privileged=True, tracker=_no_retries),
-    "vlm": PlannerSpec(_vlm, VLMSettings),
+    "vlm": PlannerSpec(_vlm, VLMConfig),
 }
 
 

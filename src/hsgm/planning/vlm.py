@@ -39,7 +39,7 @@ from hsgm.planning.vlm_cache import CachedCompletion, ResponseCache, request_key
 
 log = logging.getLogger(__name__)
 
-# USD per million tokens (input, output); configurable through VLMSettings.prices
+# USD per million tokens (input, output); configurable through VLMConfig.prices
 DEFAULT_PRICES: Mapping[str, tuple[float, float]] = MappingProxyType(
     {"gpt-5": (1.25, 10.0), "gpt-5-mini": (0.25, 2.0), "gpt-4o": (2.5, 10.0),
      "gpt-4o-mini": (0.15, 0.6), "gpt-4.1": (2.0, 8.0), "gpt-4.1-mini": (0.4, 1.6)}
@@ -47,7 +47,7 @@ DEFAULT_PRICES: Mapping[str, tuple[float, float]] = MappingProxyType(
 
 
 @dataclass(frozen=True)
-class VLMSettings:
+class VLMConfig:
     """How to reach the model and how to ask it. The key itself is never stored here."""
 
     base_url: str | None = None  # None: the openai package default; e.g. http://127.0.0.1:8000/v1
@@ -71,7 +71,7 @@ class VLMSettings:
     def __post_init__(self) -> None:
         if self.retries < 0 or self.reasks < 0 or self.max_tokens < 1 or self.timeout_s <= 0:
             raise ConfigError(
-                f"VLMSettings out of range (retries, reasks >= 0, max_tokens >= 1, timeout_s > 0): {self.redacted()}"
+                f"VLMConfig out of range (retries, reasks >= 0, max_tokens >= 1, timeout_s > 0): {self.redacted()}"
             )
 
     def redacted(self) -> dict[str, Any]:
@@ -117,11 +117,11 @@ class VLMPlanner:
 
     def __init__(
         self,
-        settings: VLMSettings | None = None,
+        settings: VLMConfig | None = None,
         api_key: str | None = None,
         sleep: Callable[[float], None] = time.sleep,
     ) -> None:
-        self.settings = settings or VLMSettings()
+        self.settings = settings or VLMConfig()
         openai = require("openai", "vlm", "The VLM planner")
         key = api_key or os.environ.get(self.settings.api_key_env) or "EMPTY"
         self._openai: Any = openai
@@ -319,10 +319,10 @@ class VLMPlanner:
         return [Subtask(text, (), (start, start + len(text)))]
 
 
-PREFLIGHT_TIMEOUT_S = 5.0  # the preflight request's timeout (capped by VLMSettings.timeout_s)
+PREFLIGHT_TIMEOUT_S = 5.0  # the preflight request's timeout (capped by VLMConfig.timeout_s)
 
 
-def check_server(settings: VLMSettings, api_key: str | None = None, timeout_s: float = PREFLIGHT_TIMEOUT_S) -> None:
+def check_server(settings: VLMConfig, api_key: str | None = None, timeout_s: float = PREFLIGHT_TIMEOUT_S) -> None:
     """One short request (`GET /models`) before a run: `PlannerError` when the server cannot be
     reached or refuses the key. Any other answer (even 404: not every server lists models) passes."""
     openai: Any = require("openai", "vlm", "The VLM planner")
