@@ -4,7 +4,7 @@ VENV ?= .venv
 PYTHON ?= python3
 PY := $(VENV)/bin/python
 PIP := $(VENV)/bin/pip
-SOURCES := pyproject.toml setup.py $(wildcard src/hsgm/sim/*.cpp)
+SOURCES := pyproject.toml setup.py $(wildcard src/hsgm/sim/*.cpp src/hsgm/sim/*.h)
 APT_PACKAGES := librecast-dev libembree-dev libusb-1.0-0 g++
 TEST_APT_PACKAGES := chromium  # the report test opens pages in headless Chromium
 
@@ -23,7 +23,7 @@ lint: $(VENV)/.dev
 	$(VENV)/bin/ruff check src tests
 	$(VENV)/bin/mypy
 
-# System libraries: Recast/Detour for the navmesh extension, libusb for Open3D.
+# System libraries: Recast/Detour for the navmesh extension, Embree 3 for the renderer, libusb for Open3D.
 system-deps:
 	@$(MAKE) --no-print-directory apt-install PACKAGES="$(APT_PACKAGES)"
 
