@@ -11,13 +11,14 @@ import pytest
 
 from hsgm.datasets.formats import dataset_to_json, load_dataset, save_dataset
 from hsgm.datasets.generate import SceneSource, VlnGenConfig, generate_vln, reference_points
-from hsgm.datasets.gt import FollowerConfig, follow
+from hsgm.datasets.gt import GtFollowerConfig, follow
 from hsgm.datasets.instructions import word_count
 from hsgm.datasets.objectnav_gen import ObjectNavGenConfig, generate_objectnav
 from hsgm.datasets.stats import dataset_stats
 from hsgm.eval.metrics import episode_metrics, objectnav_metrics
 from hsgm.geometry.frames import habitat_quaternion_to_yaw
 from hsgm.scenes.samples import l_corridor, staircase, two_room_house
+from hsgm.sim.env import EnvConfig
 from hsgm.sim.navmesh import NavMesh
 from hsgm.types import Pose, VlnceAction
 
@@ -52,7 +53,7 @@ def test_follower_turns_then_walks_down_a_corridor() -> None:
 def test_follower_gives_up_on_an_unreachable_goal() -> None:
     nm = NavMesh.from_scene(l_corridor())
     gt = follow(
-        nm, Pose(nm.snap_point([0.6, 0.6, 0.0]), 0.0), np.array([50.0, 50.0, 0.0]), FollowerConfig(max_steps=50)
+        nm, Pose(nm.snap_point([0.6, 0.6, 0.0]), 0.0), np.array([50.0, 50.0, 0.0]), GtFollowerConfig(EnvConfig(max_steps=50))
     )
     assert gt is None
 

@@ -17,7 +17,7 @@ from typing import Any, Protocol
 import numpy as np
 
 from hsgm.datasets.dataset import Dataset, GroundTruth
-from hsgm.datasets.gt import FollowerConfig, follow
+from hsgm.datasets.gt import GtFollowerConfig, follow
 from hsgm.datasets.human import HumanConfig, Walk, describe_human
 from hsgm.datasets.instructions import InstructionConfig, describe
 from hsgm.datasets.r2r import build_vocab, encode, tokenize_words
@@ -70,7 +70,7 @@ class VlnGenConfig:
     goal_candidates: int = 24  # goals tried per start
     max_tries_factor: int = 12  # give up after this many starts per wanted episode
     seed: int = 0
-    follower: FollowerConfig = field(default_factory=FollowerConfig)
+    follower: GtFollowerConfig = field(default_factory=GtFollowerConfig)
     wording: InstructionConfig = field(default_factory=InstructionConfig)
     human: HumanConfig = field(default_factory=HumanConfig)  # the "human" style's wording
 

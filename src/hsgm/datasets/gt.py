@@ -11,13 +11,14 @@ locations: the start plus the position after every forward step.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Protocol
 
 import numpy as np
 
 from hsgm.datasets.dataset import GroundTruth
 from hsgm.geometry.frames import wrap_angle
+from hsgm.sim.env import EnvConfig
 from hsgm.types import FloatArray, Pose, VlnceAction
 
 
@@ -32,22 +33,35 @@ class FollowSurface(Protocol):
 
 
 @dataclass(frozen=True)
-class FollowerConfig:
-    """VLN-CE's discrete motion and the follower's stopping rule."""
+class GtFollowerConfig:
+    """The follower's stopping rule; its motion (VLN-CE's discrete steps) and step cap are the env's."""
 
-    forward_m: float = 0.25  # MOVE_FORWARD step (VLN-CE)
-    turn_deg: float = 15.0  # TURN_LEFT / TURN_RIGHT angle (VLN-CE)
+    env: EnvConfig = field(default_factory=EnvConfig)  # forward step, turn angle and step cap come from here
     stop_distance_m: float = 0.25  # STOP once the geodesic distance to the goal is below this
     corner_reached_m: float = 0.1  # a path corner closer than this counts as passed
-    max_steps: int = 500  # VLN-CE's episode step limit
     max_stuck_steps: int = 8  # forward steps in a row that make no progress before giving up
+
+    @property
+    def forward_m(self) -> float:
+        """MOVE_FORWARD step (m)."""
+        return self.env.forward_step_m
+
+    @property
+    def turn_deg(self) -> float:
+        """TURN_LEFT / TURN_RIGHT angle (deg)."""
+        return self.env.turn_angle_deg
+
+    @property
+    def max_steps(self) -> int:
+        """The episode's step limit."""
+        return self.env.max_steps
 
 
 def follow(
     surface: FollowSurface,
     start: Pose,
     goal: FloatArray,
-    cfg: FollowerConfig = FollowerConfig(),
+    cfg: GtFollowerConfig = GtFollowerConfig(),
 ) -> GroundTruth | None:
     """Drive from `start` to `goal`; the `_gt` record, or None if the goal is not reached."""
     from hsgm.sim.motion import apply_vlnce
@@ -84,7 +98,7 @@ def follow(
     return None
 
 
-def next_corner(path: FloatArray, position: FloatArray, cfg: FollowerConfig) -> FloatArray:
+def next_corner(path: FloatArray, position: FloatArray, cfg: GtFollowerConfig) -> FloatArray:
     """The first point of `path` horizontally farther than `corner_reached_m` from `position`."""
     path = np.asarray(path, dtype=np.float64).reshape(-1, 3)
     far = np.linalg.norm(path[:, :2] - position[:2], axis=1) > cfg.corner_reached_m
