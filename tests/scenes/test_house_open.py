@@ -273,3 +273,35 @@ def test_cli_generates_an_open_house_and_refuses_an_unknown_style(tmp_path: Path
     assert (tmp_path / "house_open_104_1f.topdown.png").is_file()
     bad = runner.invoke(app, ["generate", "--style", "loft", "--out", str(tmp_path)])
     assert bad.exit_code != 0 and isinstance(bad.exception, ConfigError)
+
+
+def test_builders_racing_for_one_cached_house_all_succeed(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """Several threads (as several processes would) build the same uncached house at once."""
+    import threading
+
+    from hsgm.scenes import builtin, samples
+
+    start = threading.Barrier(4)
+
+    def generate(seed: int, floors: int, style: str = "spine") -> Scene:
+        start.wait(timeout=30)  # all four are past the cache check before any writes
+        return samples.two_room_house()
+
+    monkeypatch.setattr(builtin, "generate_house", generate)
+    path = tmp_path / "house.glb"
+    errors: list[BaseException] = []
+
+    def build() -> None:
+        try:
+            builtin._cached(path, 1, 1, "open")
+        except BaseException as exc:  # recorded for the assertion below
+            errors.append(exc)
+
+    threads = [threading.Thread(target=build) for _ in range(4)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert errors == []
+    assert builtin.load_scene(path).content_hash() == samples.two_room_house().content_hash()
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["house.glb", "house.semantic.json"]

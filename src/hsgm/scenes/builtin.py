@@ -8,6 +8,8 @@ version, in the file names, so a change to one style rebuilds only its caches.
 
 from __future__ import annotations
 
+import os
+import threading
 from pathlib import Path
 
 from hsgm.errors import SceneError
@@ -65,7 +67,9 @@ def _cached(path: Path, seed: int, floors: int, style: str) -> Scene:
     if path.is_file():
         return load_scene(path)
     scene = generate_house(seed, floors, style=style)
-    tmp = path.with_name(path.stem + ".partial.glb")
+    # a temporary name of this process and thread: builders racing for one house each write their
+    # own copy (the same bytes) and move it into place
+    tmp = path.with_name(f"{path.stem}.partial-{os.getpid()}-{threading.get_ident()}.glb")
     save_scene(scene, tmp)
     tmp.with_name(tmp.stem + ".semantic.json").replace(path.with_name(path.stem + ".semantic.json"))
     tmp.replace(path)
