@@ -60,3 +60,17 @@ def test_summary_counts_errors_as_failures_and_averages_exactly() -> None:
     assert s["backtracking"]["trigger_rate"] == pytest.approx(1 / 3) and s["backtracking"]["recovery_sr"] == 0.0
     md = summary_markdown(s)
     assert "| 3 | 33.3 | 16.7 | 12.33 |" in md
+
+
+def test_a_failed_episodes_own_ndtw_is_undefined_and_counts_zero_over_a_run_with_references() -> None:
+    from hsgm.eval.summary import episode_row
+    from hsgm.viz.report import episode_values
+
+    broken = _rec(2, 0.0, error="boom")
+    assert math.isnan(episode_row(broken)["ndtw"]) and math.isnan(episode_values(broken)["ndtw"])
+    with_refs = summarize([_rec(1, 1.0), broken])
+    assert with_refs["ndtw"] == pytest.approx(0.4)  # (0.8 + 0) / 2: VLN-CE counts the failure as 0
+    no_refs = _rec(3, 1.0)
+    no_refs["metrics"] = {**no_refs["metrics"], "ndtw": None, "sdtw": None}  # type: ignore[dict-item]
+    without = summarize([no_refs, broken])
+    assert without["ndtw"] is None or math.isnan(without["ndtw"])

@@ -22,7 +22,8 @@ STEP_KINDS = ("decision_step", "follow_step", "step")
 TABLE_KEYS = ("success", "spl", "ne", "osr", "ndtw", "sdtw")
 LENGTH_BINS = ((0, 29, "0-29"), (30, 39, "30-39"), (40, 10**9, ">=40"))
 FAILED_METRICS = {"success": 0.0, "spl": 0.0, "ne": math.inf, "oracle_ne": math.inf, "osr": 0.0,
-                  "ndtw": 0.0, "sdtw": 0.0, "path_length": 0.0, "steps": 0.0, "collisions": 0.0}
+                  "ndtw": math.nan, "sdtw": math.nan, "path_length": 0.0, "steps": 0.0, "collisions": 0.0}
+# (a failed episode's own nDTW / SDTW are undefined; over a run they count 0 where the ran episodes define them)
 REFERENCE_KEYS = ("ndtw", "sdtw")  # defined only where a reference path is known
 
 
@@ -40,13 +41,14 @@ def episode_row(record: Mapping[str, Any]) -> dict[str, float]:
 
 
 def _rows(records: Sequence[Mapping[str, Any]]) -> list[dict[str, float]]:
-    """Metric rows; a failed episode's nDTW / SDTW are undefined where no episode that ran defines them."""
+    """Metric rows; a failed episode's nDTW / SDTW count 0 where the episodes that ran define them
+    (VLN-CE), and stay undefined where none does (no reference paths)."""
     rows = [episode_row(r) for r in records]
     defined = {k for rec, row in zip(records, rows, strict=True) if not failed(rec)
                for k in REFERENCE_KEYS if math.isfinite(row.get(k, math.nan))}
     for rec, row in zip(records, rows, strict=True):
         if failed(rec):
-            row.update({k: math.nan for k in REFERENCE_KEYS if k not in defined})
+            row.update({k: 0.0 for k in REFERENCE_KEYS if k in defined})
     return rows
 
 
