@@ -97,3 +97,15 @@ def test_bad_inputs_name_what_is_wrong(room_env: NavEnv) -> None:
         room_env.reset(options={"episode": outside})
     with pytest.raises(ConfigError, match="action_space"):
         EnvConfig(action_space="teleport")  # type: ignore[arg-type]
+
+
+def test_a_start_off_the_navmesh_is_named_in_the_frame_it_was_given_in() -> None:
+    from hsgm.types import Instruction
+
+    env = NavEnv(samples.two_room_house())
+    with pytest.raises(SimulatorError, match=r"\[100\.0, -100\.0, 2\.8\] \(internal frame, z up\)"):
+        env.reset(options={"pose": Pose([100.0, -100.0, 2.8], 0.0)})
+    start = np.array([100.0, -100.0, 2.8])  # internal; the file says [100, 2.8, 100]
+    episode = Episode("e1", "x.glb", start, 0.0, Instruction("go"), (Goal(np.zeros(3), 3.0),), np.zeros((0, 3)), 5.0, 0)
+    with pytest.raises(SimulatorError, match=r"episode e1: field 'start_position' \[100\.0, 2\.8, 100\.0\] \(habitat frame"):
+        env.reset(options={"episode": episode})

@@ -18,6 +18,7 @@ import numpy as np
 from gymnasium import spaces
 
 from hsgm.errors import ConfigError, SimulatorError
+from hsgm.geometry.frames import internal_to_habitat
 from hsgm.scenes.model import Scene
 from hsgm.sim.motion import apply_polar, apply_vlnce
 from hsgm.sim.navmesh import NavMesh
@@ -146,21 +147,25 @@ class NavEnv(gym.Env):
             "distance_to_goal": self.distance_to_goal(),
         }
 
-    def _checked_pose(self, pose: Any, where: str) -> Pose:
+    def _checked_pose(self, pose: Any, where: str, file_frame: bool = False) -> Pose:
+        """`pose` snapped onto the navmesh; an error names it in the frame it was given in (an
+        episode file's: habitat's y-up; the Python API's: internal z-up)."""
         if not isinstance(pose, Pose):
             raise SimulatorError(f"{where} must be an hsgm.types.Pose, got {type(pose).__name__}")
         if not (np.all(np.isfinite(pose.position)) and np.isfinite(pose.yaw)):
             raise SimulatorError(f"{where} is not finite: position {pose.position.tolist()}, yaw {pose.yaw}")
         if not self.navmesh.is_navigable(pose.position, self.config.start_tolerance_m):
+            shown = internal_to_habitat(pose.position) if file_frame else pose.position
+            frame = "habitat frame, y up" if file_frame else "internal frame, z up"
             raise SimulatorError(
-                f"{where} {np.round(pose.position, 3).tolist()} is off the navigable surface of scene "
+                f"{where} {(np.round(shown, 3) + 0.0).tolist()} ({frame}) is off the navigable surface of scene "
                 f"'{self.scene.name}'; pick a point on the floor (hsgm scene info shows the navigable area)"
             )
         return Pose(self.navmesh.snap_point(pose.position), pose.yaw)
 
     def _checked_start(self, episode: Episode) -> Pose:
         where = f"episode {episode.episode_id}: field 'start_position'"
-        return self._checked_pose(episode.start_pose, where)
+        return self._checked_pose(episode.start_pose, where, file_frame=True)
 
 
 def _observation_space(rig: CameraRig, bounds: np.ndarray) -> spaces.Dict:
