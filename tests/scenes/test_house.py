@@ -7,6 +7,7 @@ from functools import cache
 import numpy as np
 import pytest
 from PIL import Image
+from tests.scenes.house_checks import boxes, overlaps
 
 from hsgm.errors import ConfigError, SceneError
 from hsgm.scenes.builder import SceneBuilder
@@ -35,17 +36,6 @@ def house(seed: int, floors: int) -> GeneratedHouse:
 @cache
 def navmesh(seed: int, floors: int) -> NavMesh:
     return NavMesh.from_scene(house(seed, floors).scene)
-
-
-def _boxes(h: GeneratedHouse, roles: set[str]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    parts = [p for p in h.parts if p.role in roles]
-    return (np.array([p.lo for p in parts]), np.array([p.hi for p in parts]), np.array([p.instance for p in parts]))
-
-
-def _overlaps(alo: np.ndarray, ahi: np.ndarray, blo: np.ndarray, bhi: np.ndarray, tol: float = 1e-3) -> np.ndarray:
-    """Pairs (i, j) whose boxes share a volume thicker than tol on every axis."""
-    ov = np.minimum(ahi[:, None], bhi[None]) - np.maximum(alo[:, None], blo[None])
-    return np.argwhere((ov > tol).all(axis=2))
 
 
 def test_same_seed_same_scene_and_different_seed_differs() -> None:
@@ -112,11 +102,11 @@ def test_configurable_size_and_bad_config() -> None:
 def test_furniture_intersects_neither_walls_nor_other_furniture(seed: int, floors: int) -> None:
     """Contact is allowed (cushion on a sofa, picture on a wall); shared volume > 1 mm is not."""
     h = house(seed, floors)
-    flo, fhi, fid = _boxes(h, {"furniture", "mount"})
-    slo, shi, _ = _boxes(h, {"structure"})
+    flo, fhi, fid = boxes(h, {"furniture", "mount"})
+    slo, shi, _ = boxes(h, {"structure"})
     assert len(flo) > 100
-    assert len(_overlaps(flo, fhi, slo, shi)) == 0
-    pairs = _overlaps(flo, fhi, flo, fhi)
+    assert len(overlaps(flo, fhi, slo, shi)) == 0
+    pairs = overlaps(flo, fhi, flo, fhi)
     assert not [(i, j) for i, j in pairs if fid[i] != fid[j]]
 
 
@@ -124,7 +114,7 @@ def test_furniture_intersects_neither_walls_nor_other_furniture(seed: int, floor
 def test_doorways_are_wide_open_and_join_every_room(seed: int, floors: int) -> None:
     h = house(seed, floors)
     scene = h.scene
-    blo, bhi, _ = _boxes(h, {"structure", "furniture", "mount"})
+    blo, bhi, _ = boxes(h, {"structure", "furniture", "mount"})
     joined = set()
     for d in scene.doorways:
         assert d.width >= 0.8
@@ -135,7 +125,7 @@ def test_doorways_are_wide_open_and_join_every_room(seed: int, floors: int) -> N
         hi[along] += d.width / 2 - 0.005
         lo[1 - along] -= 0.3
         hi[1 - along] += 0.3
-        assert len(_overlaps(lo[None], hi[None], blo, bhi)) == 0, d
+        assert len(overlaps(lo[None], hi[None], blo, bhi)) == 0, d
         joined |= set(d.rooms)
     assert joined == {r.id for r in scene.rooms}
 
@@ -154,13 +144,13 @@ def test_stairs_have_real_steps_and_headroom(seed: int) -> None:
     along = 0 if abs(st["direction"][0]) > 0.5 else 1
     depths = [p.hi[along] - p.lo[along] for p in steps]
     assert min(depths) >= 0.25 - 1e-9
-    slo, shi, _ = _boxes(h, {"structure"})
+    slo, shi, _ = boxes(h, {"structure"})
     for p in steps:  # 1.3 m of headroom over every tread, inside the handrail
         lo, hi = np.array(p.lo, float), np.array(p.hi, float)
         lo[1 - along] += 0.06
         hi[1 - along] -= 0.06
         lo[2], hi[2] = p.hi[2] + 0.01, p.hi[2] + 1.3
-        assert len(_overlaps(lo[None], hi[None], slo, shi)) == 0
+        assert len(overlaps(lo[None], hi[None], slo, shi)) == 0
 
 
 def _room_point(nm: NavMesh, scene, room) -> np.ndarray | None:  # type: ignore[no-untyped-def]

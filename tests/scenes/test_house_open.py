@@ -7,6 +7,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from tests.scenes.house_checks import boxes, overlaps
 
 from hsgm.errors import ConfigError
 from hsgm.scenes.categories import COLOR_NAMES, MPCAT40, OUTDOOR_ROOM_TYPES, ROOM_TYPES
@@ -29,16 +30,6 @@ def house(seed: int, floors: int) -> OpenHouse:
 @cache
 def navmesh(seed: int, floors: int) -> NavMesh:
     return NavMesh.from_scene(house(seed, floors).scene)
-
-
-def _boxes(h: OpenHouse, roles: set[str]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    parts = [p for p in h.parts if p.role in roles]
-    return (np.array([p.lo for p in parts]), np.array([p.hi for p in parts]), np.array([p.instance for p in parts]))
-
-
-def _overlaps(alo: np.ndarray, ahi: np.ndarray, blo: np.ndarray, bhi: np.ndarray, tol: float = 1e-3) -> np.ndarray:
-    ov = np.minimum(ahi[:, None], bhi[None]) - np.maximum(alo[:, None], blo[None])
-    return np.argwhere((ov > tol).all(axis=2))
 
 
 def _room_points(nm: NavMesh, scene: Scene, room: Room) -> np.ndarray:
@@ -119,7 +110,7 @@ def test_great_room_zones_have_no_wall_between_them(seed: int, floors: int) -> N
     joins = scene.metadata["open_plan"]["joins"]
     ground = {scene.rooms[i].type for j in joins if j["floor"] == 0 for i in j["rooms"]}
     assert {"kitchen", "living room"} <= ground
-    slo, shi, _ = _boxes(h, {"structure"})
+    slo, shi, _ = boxes(h, {"structure"})
     for j in joins:
         d = scene.doorways[j["doorway"]]
         assert tuple(j["rooms"]) == d.rooms
@@ -130,7 +121,7 @@ def test_great_room_zones_have_no_wall_between_them(seed: int, floors: int) -> N
         hi[along] += d.width / 2 - 0.005
         lo[1 - along] -= 0.05
         hi[1 - along] += 0.05
-        assert len(_overlaps(lo[None], hi[None], slo, shi)) == 0, j
+        assert len(overlaps(lo[None], hi[None], slo, shi)) == 0, j
         ends = np.array(j["ends"])
         length = float(np.linalg.norm(ends[1] - ends[0]))
         assert d.width <= length + 1e-6
@@ -142,11 +133,11 @@ def test_great_room_zones_have_no_wall_between_them(seed: int, floors: int) -> N
 def test_furniture_intersects_neither_walls_nor_other_furniture(seed: int, floors: int) -> None:
     """Contact is allowed; shared volume > 1 mm is not. Rugs lie under furniture by design."""
     h = house(seed, floors)
-    flo, fhi, fid = _boxes(h, {"furniture", "mount"})
-    slo, shi, _ = _boxes(h, {"structure"})
+    flo, fhi, fid = boxes(h, {"furniture", "mount"})
+    slo, shi, _ = boxes(h, {"structure"})
     assert len(flo) > 500
-    assert len(_overlaps(flo, fhi, slo, shi)) == 0
-    pairs = _overlaps(flo, fhi, flo, fhi)
+    assert len(overlaps(flo, fhi, slo, shi)) == 0
+    pairs = overlaps(flo, fhi, flo, fhi)
     assert not [(i, j) for i, j in pairs if fid[i] != fid[j]]
 
 
@@ -154,7 +145,7 @@ def test_furniture_intersects_neither_walls_nor_other_furniture(seed: int, floor
 def test_doorways_clear_for_furniture_and_join_every_room(seed: int, floors: int) -> None:
     h = house(seed, floors)
     scene = h.scene
-    blo, bhi, _ = _boxes(h, {"structure", "furniture", "mount"})
+    blo, bhi, _ = boxes(h, {"structure", "furniture", "mount"})
     joined = set()
     for d in scene.doorways:
         assert d.width >= 2 * AGENT_RADIUS + 0.4
@@ -165,7 +156,7 @@ def test_doorways_clear_for_furniture_and_join_every_room(seed: int, floors: int
         hi[along] += d.width / 2 - 0.005
         lo[1 - along] -= 0.3
         hi[1 - along] += 0.3
-        assert len(_overlaps(lo[None], hi[None], blo, bhi)) == 0, d
+        assert len(overlaps(lo[None], hi[None], blo, bhi)) == 0, d
         joined |= set(d.rooms)
     assert joined == {r.id for r in scene.rooms}
 
