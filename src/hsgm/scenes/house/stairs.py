@@ -82,10 +82,16 @@ def _opening_railing(canvas: Canvas, iid: int, sp: StairPlan, top: float) -> Non
     long_rail = Rect(min(f.x0, end_a), f.y0 - RAIL_T, max(f.x1, end_b), f.y0)
     end_rail = Rect(end_a, f.y0 - RAIL_T, end_b, f.y1)
     for r in (long_rail, end_rail):
-        canvas.box(iid, (r.x0, r.y0, top + RAIL_H - RAIL_T), (r.x1, r.y1, top + RAIL_H), "structure")
-        canvas.box(iid, (r.x0, r.y0, top + 0.1), (r.x1, r.y1, top + 0.1 + RAIL_T), "structure")
-        n = max(2, int(np.ceil(max(r.w, r.h) / 0.9)) + 1)
-        for s in np.linspace(0.0, 1.0, n):
-            cx = r.x0 + s * (r.w - RAIL_T) if r.w > r.h else r.x0
-            cy = r.y0 if r.w > r.h else r.y0 + s * (r.h - RAIL_T)
-            canvas.box(iid, (cx, cy, top), (cx + RAIL_T, cy + RAIL_T, top + RAIL_H - RAIL_T), "structure")
+        level_railing(canvas, iid, r, top)
+
+
+def level_railing(canvas: Canvas, iid: int, r: Rect, top: float) -> None:
+    """A railing along the footprint `r` on a floor at height `top` (m): handrail, bottom rail
+    and posts at most 0.9 m apart, all structure."""
+    canvas.box(iid, (r.x0, r.y0, top + RAIL_H - RAIL_T), (r.x1, r.y1, top + RAIL_H), "structure")
+    canvas.box(iid, (r.x0, r.y0, top + 0.1), (r.x1, r.y1, top + 0.1 + RAIL_T), "structure")
+    n = max(2, int(np.ceil(max(r.w, r.h) / 0.9)) + 1)
+    for s in np.linspace(0.0, 1.0, n):
+        cx = r.x0 + s * (r.w - RAIL_T) if r.w > r.h else r.x0
+        cy = r.y0 if r.w > r.h else r.y0 + s * (r.h - RAIL_T)
+        canvas.box(iid, (cx, cy, top), (cx + RAIL_T, cy + RAIL_T, top + RAIL_H - RAIL_T), "structure")

@@ -16,7 +16,7 @@ import numpy as np
 
 from hsgm.scenes.house.config import HouseConfig
 from hsgm.scenes.house.parts import Canvas, Rect, rect_union_outline
-from hsgm.scenes.house.stairs import RAIL_H, RAIL_T, _sloped_bar
+from hsgm.scenes.house.stairs import RAIL_H, RAIL_T, _sloped_bar, level_railing
 
 SHAPES = ("straight", "L", "U")
 APPROACH = 1.0  # clear floor before the first step and after the last (m)
@@ -258,13 +258,7 @@ def _hole_railing(canvas: Canvas, iid: int, d: StairDesign, top: float, walls: t
             r = _edge_band(s, e, poly)
             if any(_touches(r, b) for b in walls):
                 continue
-            canvas.box(iid, (r.x0, r.y0, top + RAIL_H - RAIL_T), (r.x1, r.y1, top + RAIL_H), "structure")
-            canvas.box(iid, (r.x0, r.y0, top + 0.1), (r.x1, r.y1, top + 0.1 + RAIL_T), "structure")
-            n = max(2, int(np.ceil(max(r.w, r.h) / 0.9)) + 1)
-            for k in np.linspace(0.0, 1.0, n):
-                cx = r.x0 + k * (r.w - RAIL_T) if r.w > r.h else r.x0
-                cy = r.y0 if r.w > r.h else r.y0 + k * (r.h - RAIL_T)
-                canvas.box(iid, (cx, cy, top), (cx + RAIL_T, cy + RAIL_T, top + RAIL_H - RAIL_T), "structure")
+            level_railing(canvas, iid, r, top)
 
 
 def _free_pieces(p: np.ndarray, q: np.ndarray, a0: np.ndarray, a1: np.ndarray) -> list[tuple[np.ndarray, np.ndarray]]:
